@@ -1,0 +1,91 @@
+//! Criterion benches of the simulation core: one fuzzy evaluation, one RK4 step of the
+//! closed loop, whole fitness evaluations, and a parallel batch.
+
+use std::hint::black_box;
+use std::sync::atomic::AtomicBool;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fuzzy_l1::batch::{cost_batch, paper_schedules};
+use fuzzy_l1::closed_loop::{ClosedLoop, MAX_STATE};
+use fuzzy_l1::fuzzy::{paper_system, PAPER_REFERENCE_PARAMS};
+use fuzzy_l1::integrate::Rk4;
+use fuzzy_l1::{simulate, GainSchedule, Model, ModelSpec};
+
+fn model(case: u32, t_end: f64) -> Model {
+    let mut spec = ModelSpec::paper(case).expect("paper case");
+    spec.t_end = t_end;
+    Model::new(&spec).expect("valid model")
+}
+
+fn bench_flc(c: &mut Criterion) {
+    let sys = paper_system(&PAPER_REFERENCE_PARAMS).expect("paper FLC");
+    let mut ws = sys.workspace();
+    let mut i = 0u32;
+    c.bench_function("paper_flc_evaluate", |b| {
+        b.iter(|| {
+            // Walk a fixed grid so every branch of the inference is exercised.
+            i = (i + 7) % 400;
+            let e = (i % 20) as f64 / 19.0;
+            let de = (i / 20) as f64 / 19.0;
+            black_box(sys.evaluate(black_box(&[e, de]), &mut ws))
+        })
+    });
+}
+
+fn bench_step(c: &mut Criterion) {
+    for case in [1u32, 2] {
+        let m = model(case, 8.0);
+        let cl = ClosedLoop::new(&m, 20.0);
+        let mut rk = Rk4::<MAX_STATE>::default();
+        // Start from a state on the trajectory, not from rest.
+        let mut s = cl.initial_state();
+        for i in 0..20_000 {
+            rk.step(&cl, i as f64 * 1e-5, 1e-5, &mut s);
+        }
+        let s0 = s;
+        c.bench_function(&format!("rk4_step_case{case}"), |b| {
+            b.iter(|| {
+                let mut s = s0;
+                rk.step(&cl, 0.2, 1e-5, &mut s);
+                black_box(s[0])
+            })
+        });
+    }
+}
+
+fn bench_fitness(c: &mut Criterion) {
+    let m = model(1, 8.0);
+    let fuzzy = GainSchedule::Fuzzy(paper_system(&PAPER_REFERENCE_PARAMS).expect("FLC"));
+    let mut g = c.benchmark_group("fitness_8s_case1");
+    g.sample_size(10);
+    g.bench_function("fixed", |b| {
+        b.iter(|| black_box(simulate(&m, &GainSchedule::Fixed, false, None).expect("run")))
+    });
+    g.bench_function("fuzzy", |b| {
+        b.iter(|| black_box(simulate(&m, &fuzzy, false, None).expect("run")))
+    });
+    g.finish();
+}
+
+fn bench_batch(c: &mut Criterion) {
+    // 150 particles over a 1 s horizon keeps one iteration near a second.
+    let m = model(1, 1.0);
+    let rows: Vec<[f64; 9]> = (0..150)
+        .map(|i| {
+            let mut p = PAPER_REFERENCE_PARAMS;
+            p[0] = 8.0 + 4.0 * (i as f64) / 149.0;
+            p
+        })
+        .collect();
+    let gains = paper_schedules(&rows).expect("rows");
+    let cancel = AtomicBool::new(false);
+    let mut g = c.benchmark_group("batch_150_case1_1s");
+    g.sample_size(10);
+    g.bench_function("all_threads", |b| {
+        b.iter(|| black_box(cost_batch(&m, &gains, &cancel).expect("batch")))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_flc, bench_step, bench_fitness, bench_batch);
+criterion_main!(benches);

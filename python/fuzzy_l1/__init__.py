@@ -1,0 +1,77 @@
+"""fuzzy_l1: design, simulate and PSO-tune fuzzy-gain L1 adaptive controllers.
+
+The model is that of Hashim, El-Ferik & Abido (2015): an L1 adaptive controller whose
+low-pass filter gain ``k`` is scheduled online by a Mamdani fuzzy system on ``|e|`` and
+``|ė|``, with the fuzzy output membership functions tuned offline by particle swarm
+optimisation. The simulation core is Rust; this package is the Python front.
+
+>>> import fuzzy_l1
+>>> sc = fuzzy_l1.paper_scenario(1)
+>>> res = fuzzy_l1.simulate(sc)                       # fixed gain k = 20
+>>> res = fuzzy_l1.simulate(sc, fuzzy_l1.PAPER_REFERENCE_PARAMS)   # fuzzy gain
+"""
+
+from ._core import __version__
+from .errors import (
+    CheckpointError,
+    ConfigError,
+    DesignError,
+    FuzzyL1Error,
+    NonFiniteError,
+    OutOfRangeError,
+    ShapeError,
+)
+from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
+from .optimize import optimize
+from .presets import (
+    PAPER_BOUNDS,
+    PAPER_PARAM_NAMES,
+    PAPER_REFERENCE_PARAMS,
+    paper_output_mfs,
+    paper_scenario,
+)
+from .pso import ParticleSwarm
+from .results import OptimizeResult
+from .scenario import (
+    GainScheduleSettings,
+    InputChannel,
+    L1Settings,
+    Plant,
+    Reference,
+    Scenario,
+    Unmodeled,
+)
+from .simulation import SimResult, cost_batch, simulate
+
+__all__ = [
+    "__version__",
+    "CheckpointError",
+    "ConfigError",
+    "DesignError",
+    "FuzzyGain",
+    "FuzzyL1Error",
+    "FuzzyRule",
+    "FuzzyVariable",
+    "GainScheduleSettings",
+    "InputChannel",
+    "L1Settings",
+    "NonFiniteError",
+    "OptimizeResult",
+    "OutOfRangeError",
+    "PAPER_BOUNDS",
+    "PAPER_PARAM_NAMES",
+    "PAPER_REFERENCE_PARAMS",
+    "ParticleSwarm",
+    "Plant",
+    "Reference",
+    "Scenario",
+    "ShapeError",
+    "SimResult",
+    "Term",
+    "Unmodeled",
+    "cost_batch",
+    "optimize",
+    "paper_output_mfs",
+    "paper_scenario",
+    "simulate",
+]

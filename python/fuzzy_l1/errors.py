@@ -1,0 +1,56 @@
+"""The exceptions fuzzy_l1 raises on purpose.
+
+Every class derives from :class:`FuzzyL1Error` and from the built-in exception that fits,
+so ``except ValueError`` keeps working for callers that do not know this package.
+The Rust core reports errors as a typed enum; the binding layer maps each variant to
+one of these classes, by name, at the boundary.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "FuzzyL1Error",
+    "ConfigError",
+    "NonFiniteError",
+    "OutOfRangeError",
+    "ShapeError",
+    "DesignError",
+    "CheckpointError",
+]
+
+
+class FuzzyL1Error(Exception):
+    """Base of every error fuzzy_l1 raises on purpose.
+
+    ``field`` is the dotted name of the offending input (``"plant.A"``, ``"dt"``), or
+    ``None`` when the error is not about one field.
+    """
+
+    def __init__(self, message: str, field: str | None = None) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+class ConfigError(FuzzyL1Error, ValueError):
+    """A scenario, gain or optimiser setting is invalid."""
+
+
+class NonFiniteError(ConfigError):
+    """A value that must be finite is NaN or infinite."""
+
+
+class OutOfRangeError(ConfigError):
+    """A scalar lies outside its allowed range."""
+
+
+class ShapeError(ConfigError):
+    """An array or list has the wrong shape or length."""
+
+
+class DesignError(ConfigError):
+    """The L1 controller cannot be designed for the plant (non-Hurwitz ``Am``,
+    uncontrollable pair, undefined feedforward gain ``kg``)."""
+
+
+class CheckpointError(FuzzyL1Error, ValueError):
+    """A checkpoint file is corrupt or does not match the requested run."""

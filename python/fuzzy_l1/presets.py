@@ -1,0 +1,70 @@
+"""The paper's test cases and its 9-parameter output-MF family (SPEC §1, §4)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from .errors import OutOfRangeError
+from .scenario import Plant, Scenario, Unmodeled
+
+__all__ = [
+    "PAPER_BOUNDS",
+    "PAPER_PARAM_NAMES",
+    "PAPER_REFERENCE_PARAMS",
+    "paper_output_mfs",
+    "paper_scenario",
+]
+
+#: Box bounds of the 9 tuned output-MF parameters, shape (9, 2): ``[lower, upper]``.
+PAPER_BOUNDS: np.ndarray = np.array(_core.PAPER_BOUNDS, dtype=float)
+PAPER_BOUNDS.setflags(write=False)
+
+#: Names of the 9 parameters, in order.
+PAPER_PARAM_NAMES: tuple[str, ...] = (
+    "VL_c",
+    "VL_l",
+    "L_l",
+    "L_c",
+    "L_h",
+    "S_l",
+    "S_c",
+    "VS_l",
+    "VS_c",
+)
+
+#: The hand-picked reference set (box mid-points, ``VS_l = 0``).
+PAPER_REFERENCE_PARAMS: np.ndarray = np.array(_core.PAPER_REFERENCE_PARAMS, dtype=float)
+PAPER_REFERENCE_PARAMS.setflags(write=False)
+
+
+def paper_output_mfs(params) -> np.ndarray:
+    """The five output triangles ``[l, c, h]`` (rows Z, VS, S, L, VL), shape (5, 3),
+    built from the 9 free parameters (SPEC §4). Raises if a parameter is outside
+    :data:`PAPER_BOUNDS`."""
+    return np.asarray(_core.paper_output_mfs(np.asarray(params, dtype=float)))
+
+
+def paper_scenario(case: int = 1, *, t_end: float = 8.0) -> Scenario:
+    """The paper's test case 1, 2 or 3 (SPEC §1) with horizon ``t_end`` (s).
+
+    Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.
+    Case 2: time-varying ``f`` with unmodeled dynamics ``(s − 1)/(s² + 3s + 2)``.
+    Case 3: case 2 with poles −84 ± 0.743j (RK4 step 2e-6 s; 1e-5 s elsewhere).
+    All use ``A = [[0, 1], [0, 0]]``, ``b = [0, 1]``, ``c = [1, 0]``, ``W = 75/(s + 75)``,
+    ``r = cos 0.5t``, Γ = 1e6, ``k = 20``.
+    """
+    if isinstance(case, bool) or case not in (1, 2, 3):
+        raise OutOfRangeError(f"case: {case!r} is not one of 1, 2, 3", field="case")
+    re = -84.0 if case == 3 else -21.0
+    plant = Plant(
+        poles=(complex(re, 0.743), complex(re, -0.743)),
+        unmodeled=None if case == 1 else Unmodeled(),
+        nonlinearity="paper1" if case == 1 else "paper2",
+    )
+    return Scenario(
+        name=f"paper case {case}",
+        plant=plant,
+        t_end=t_end,
+        dt=2e-6 if case == 3 else 1e-5,
+    )

@@ -1,0 +1,395 @@
+"""Scenarios: one frozen, validated description of a complete experiment.
+
+A :class:`Scenario` is checked when it is built: the Python side normalises shapes and
+types, then the Rust core designs the controller (``km``, ``P``, ``kg``) and rejects
+anything it cannot run, so an invalid scenario never exists. ``dataclasses.replace``
+works on every class here and re-validates.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from .errors import ConfigError, ShapeError
+
+__all__ = [
+    "InputChannel",
+    "Unmodeled",
+    "Plant",
+    "L1Settings",
+    "GainScheduleSettings",
+    "Reference",
+    "Scenario",
+]
+
+
+def _floats(value: Any, field_name: str, ndim: int) -> tuple:
+    """``value`` as nested tuples of floats with exactly ``ndim`` dimensions."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ShapeError(
+            f"{field_name}: expected a {ndim}-D array of numbers ({exc})", field=field_name
+        ) from None
+    if arr.ndim != ndim:
+        raise ShapeError(
+            f"{field_name}: expected a {ndim}-D array, got shape {arr.shape}", field=field_name
+        )
+    if ndim == 1:
+        return tuple(float(v) for v in arr)
+    return tuple(tuple(float(v) for v in row) for row in arr)
+
+
+def _number(value: Any, field_name: str) -> float:
+    if isinstance(value, bool):
+        raise ConfigError(f"{field_name}: expected a real number, got a bool", field=field_name)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"{field_name}: expected a real number, got {value!r}", field=field_name
+        ) from None
+
+
+def _set(obj: Any, name: str, value: Any) -> None:
+    object.__setattr__(obj, name, value)
+
+
+def _normalise_numbers(obj: Any, prefix: str, names: tuple[str, ...]) -> None:
+    for name in names:
+        _set(obj, name, _number(getattr(obj, name), f"{prefix}{name}"))
+
+
+@dataclass(frozen=True)
+class InputChannel:
+    """The unknown input channel ``W{u}``.
+
+    ``kind``: ``"identity"``; ``"lag"`` = ``omega_a/(s + omega_a)`` (rad/s, unit DC gain);
+    ``"gain"`` = static gain ``gain``.
+    """
+
+    kind: Literal["identity", "lag", "gain"] = "lag"
+    omega_a: float = 75.0
+    gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("identity", "lag", "gain"):
+            raise ConfigError(
+                f"plant.input_channel.kind: {self.kind!r} is not one of identity, lag, gain",
+                field="plant.input_channel.kind",
+            )
+        _normalise_numbers(self, "plant.input_channel.", ("omega_a", "gain"))
+
+    def to_core(self) -> dict:
+        return {"kind": self.kind, "omega_a": self.omega_a, "gain": self.gain}
+
+
+@dataclass(frozen=True)
+class Unmodeled:
+    """Unmodeled dynamics ``z(s) = N(s)/D(s) v(s)`` (coefficients highest power first).
+
+    ``drive`` picks ``v(x, t)``: ``"paper2"`` = ``x1 sin(0.2 t) + x2``; ``"linear"`` =
+    ``drive_weights · x``.
+    """
+
+    num: tuple = (1.0, -1.0)
+    den: tuple = (1.0, 3.0, 2.0)
+    drive: Literal["paper2", "linear"] = "paper2"
+    drive_weights: tuple | None = None
+
+    def __post_init__(self) -> None:
+        _set(self, "num", _floats(self.num, "plant.unmodeled.num", 1))
+        _set(self, "den", _floats(self.den, "plant.unmodeled.den", 1))
+        if self.drive_weights is not None:
+            _set(
+                self,
+                "drive_weights",
+                _floats(self.drive_weights, "plant.unmodeled.drive_weights", 1),
+            )
+        if self.drive not in ("paper2", "linear"):
+            raise ConfigError(
+                f"plant.unmodeled.drive: {self.drive!r} is not one of paper2, linear",
+                field="plant.unmodeled.drive",
+            )
+        if self.drive == "linear" and self.drive_weights is None:
+            raise ConfigError(
+                "plant.unmodeled.drive_weights: required when drive = 'linear'",
+                field="plant.unmodeled.drive_weights",
+            )
+
+    def to_core(self) -> dict:
+        drive: dict = {"kind": self.drive}
+        if self.drive == "linear":
+            drive["weights"] = list(self.drive_weights or ())
+        return {"num": list(self.num), "den": list(self.den), "drive": drive}
+
+
+@dataclass(frozen=True)
+class Plant:
+    """``ẋ = A x + b (W{u} + f(x, z, t))``, ``y = c x``, ``u = u_ad − kmᵀ x`` (SPEC §1).
+
+    Give exactly one of ``poles`` (desired eigenvalues of ``Am = A − b kmᵀ``, complex
+    numbers in conjugate pairs, rad/s) or ``km``. ``nonlinearity`` is ``"paper1"``,
+    ``"paper2"``, ``"zero"`` or ``"linear"`` (then ``nonlinearity_weights`` · x).
+    """
+
+    A: tuple = ((0.0, 1.0), (0.0, 0.0))
+    b: tuple = (0.0, 1.0)
+    c: tuple = (1.0, 0.0)
+    poles: tuple | None = (complex(-21.0, 0.743), complex(-21.0, -0.743))
+    km: tuple | None = None
+    input_channel: InputChannel = field(default_factory=InputChannel)
+    unmodeled: Unmodeled | None = None
+    nonlinearity: Literal["paper1", "paper2", "zero", "linear"] = "paper1"
+    nonlinearity_weights: tuple | None = None
+
+    def __post_init__(self) -> None:
+        _set(self, "A", _floats(self.A, "plant.A", 2))
+        _set(self, "b", _floats(self.b, "plant.b", 1))
+        _set(self, "c", _floats(self.c, "plant.c", 1))
+        if (self.poles is None) == (self.km is None):
+            raise ConfigError("plant.poles: give exactly one of poles or km", field="plant.poles")
+        if self.poles is not None:
+            try:
+                poles = tuple(complex(p) for p in np.atleast_1d(np.asarray(self.poles)))
+            except (TypeError, ValueError):
+                raise ShapeError(
+                    "plant.poles: expected a 1-D array of complex numbers", field="plant.poles"
+                ) from None
+            _set(self, "poles", poles)
+        if self.km is not None:
+            _set(self, "km", _floats(self.km, "plant.km", 1))
+        if self.nonlinearity_weights is not None:
+            _set(
+                self,
+                "nonlinearity_weights",
+                _floats(self.nonlinearity_weights, "plant.nonlinearity_weights", 1),
+            )
+        if self.nonlinearity not in ("paper1", "paper2", "zero", "linear"):
+            raise ConfigError(
+                f"plant.nonlinearity: {self.nonlinearity!r} is not one of "
+                "paper1, paper2, zero, linear",
+                field="plant.nonlinearity",
+            )
+        if self.nonlinearity == "linear" and self.nonlinearity_weights is None:
+            raise ConfigError(
+                "plant.nonlinearity_weights: required when nonlinearity = 'linear'",
+                field="plant.nonlinearity_weights",
+            )
+        if not isinstance(self.input_channel, InputChannel):
+            raise ConfigError(
+                "plant.input_channel: expected an InputChannel", field="plant.input_channel"
+            )
+        if self.unmodeled is not None and not isinstance(self.unmodeled, Unmodeled):
+            raise ConfigError("plant.unmodeled: expected an Unmodeled", field="plant.unmodeled")
+
+    @property
+    def n(self) -> int:
+        """Plant order."""
+        return len(self.b)
+
+    def to_core(self) -> dict:
+        nl: dict = {"kind": self.nonlinearity}
+        if self.nonlinearity == "linear":
+            nl["weights"] = list(self.nonlinearity_weights or ())
+        return {
+            "A": [list(r) for r in self.A],
+            "b": list(self.b),
+            "c": list(self.c),
+            "poles": None if self.poles is None else [[p.real, p.imag] for p in self.poles],
+            "km": None if self.km is None else list(self.km),
+            "input_channel": self.input_channel.to_core(),
+            "unmodeled": None if self.unmodeled is None else self.unmodeled.to_core(),
+            "nonlinearity": nl,
+        }
+
+
+@dataclass(frozen=True)
+class L1Settings:
+    """L1 adaptive controller settings (SPEC §2).
+
+    ``gamma``: adaptation gain Γ. ``Q``: Lyapunov weight (n × n, SPD). Parameter sets:
+    ``omega_bounds = (ω_l, ω_u)`` with ``0 < ω_l < ω_u``, ``|θ̂| ≤ theta_bound``,
+    ``|σ̂| ≤ sigma_bound``; ``eps``: projection tolerance. ``filter_num/den``: the
+    strictly proper ``D(s)`` (highest power first; default ``1/s``).
+    """
+
+    gamma: float = 1e6
+    Q: tuple | None = None
+    omega_bounds: tuple = (0.1, 10.0)
+    theta_bound: float = 10.0
+    sigma_bound: float = 100.0
+    eps: float = 0.1
+    filter_num: tuple = (1.0,)
+    filter_den: tuple = (1.0, 0.0)
+
+    def __post_init__(self) -> None:
+        _normalise_numbers(self, "l1.", ("gamma", "theta_bound", "sigma_bound", "eps"))
+        if self.Q is not None:
+            _set(self, "Q", _floats(self.Q, "l1.Q", 2))
+        bounds = _floats(self.omega_bounds, "l1.omega_bounds", 1)
+        if len(bounds) != 2:
+            raise ShapeError(
+                f"l1.omega_bounds: expected (lower, upper), got {len(bounds)} numbers",
+                field="l1.omega_bounds",
+            )
+        _set(self, "omega_bounds", bounds)
+        _set(self, "filter_num", _floats(self.filter_num, "l1.filter_num", 1))
+        _set(self, "filter_den", _floats(self.filter_den, "l1.filter_den", 1))
+
+    def to_core(self, n: int) -> dict:
+        q = self.Q if self.Q is not None else tuple(np.eye(n).tolist())
+        return {
+            "gamma": self.gamma,
+            "Q": [list(r) for r in q],
+            "omega_bounds": list(self.omega_bounds),
+            "theta_bound": self.theta_bound,
+            "sigma_bound": self.sigma_bound,
+            "eps": self.eps,
+            "filter_num": list(self.filter_num),
+            "filter_den": list(self.filter_den),
+        }
+
+
+@dataclass(frozen=True)
+class GainScheduleSettings:
+    """Feedback-gain schedule constants (SPEC §3).
+
+    ``k_fixed``: the fixed gain (also used while ``|e| ≤ ke`` or when no rule fires);
+    ``kp, kd``: input normalisation ``e_n = min(kp|e|, 1)``, ``ė_n = min(kd|ė|, 1)``;
+    ``gain_period``: update period of the fuzzy gain in s (zero-order hold).
+    """
+
+    k_fixed: float = 20.0
+    kp: float = 0.1
+    kd: float = 0.05
+    ke: float = 0.1
+    gain_period: float = 1e-3
+
+    def __post_init__(self) -> None:
+        _normalise_numbers(self, "schedule.", ("k_fixed", "kp", "kd", "ke", "gain_period"))
+
+    def to_core(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Reference ``r(t)``.
+
+    ``kind="cosine"``: ``offset + amplitude·cos(omega·t + phase)`` (omega rad/s);
+    ``kind="step"``: ``value`` from ``start`` s on.
+    """
+
+    kind: Literal["cosine", "step"] = "cosine"
+    amplitude: float = 1.0
+    omega: float = 0.5
+    phase: float = 0.0
+    offset: float = 0.0
+    value: float = 1.0
+    start: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("cosine", "step"):
+            raise ConfigError(
+                f"reference.kind: {self.kind!r} is not one of cosine, step",
+                field="reference.kind",
+            )
+        _normalise_numbers(
+            self, "reference.", ("amplitude", "omega", "phase", "offset", "value", "start")
+        )
+
+    def to_core(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def __call__(self, t: Any) -> np.ndarray:
+        """``r(t)`` for an array of times (s)."""
+        t = np.asarray(t, dtype=float)
+        if self.kind == "cosine":
+            return self.offset + self.amplitude * np.cos(self.omega * t + self.phase)
+        return np.where(t >= self.start, self.value, 0.0)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete experiment: plant, controller, schedule, reference, horizon, objective.
+
+    Times in s: ``t_end`` horizon, ``dt`` integration step, ``sample_dt`` sampling period
+    of the objective ``J = Σ gamma1·e² + gamma2·u²`` and of recorded trajectories. Both
+    ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt``.
+    """
+
+    name: str = "custom"
+    plant: Plant = field(default_factory=Plant)
+    l1: L1Settings = field(default_factory=L1Settings)
+    schedule: GainScheduleSettings = field(default_factory=GainScheduleSettings)
+    reference: Reference = field(default_factory=Reference)
+    t_end: float = 8.0
+    dt: float = 1e-5
+    sample_dt: float = 0.01
+    gamma1: float = 1.0
+    gamma2: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name, cls in (
+            ("plant", Plant),
+            ("l1", L1Settings),
+            ("schedule", GainScheduleSettings),
+            ("reference", Reference),
+        ):
+            if not isinstance(getattr(self, name), cls):
+                raise ConfigError(f"{name}: expected a {cls.__name__}", field=name)
+        _normalise_numbers(self, "", ("t_end", "dt", "sample_dt", "gamma1", "gamma2"))
+        from . import _core
+
+        _set(self, "_model", _core.Model(self.to_core()))
+
+    def __reduce__(self):
+        # The compiled model is rebuilt (and re-validated) on unpickling.
+        return (self.__class__, tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
+
+    @property
+    def model(self):
+        """The validated core model (designed ``km``, ``Am``, ``P``, ``kg``)."""
+        return self._model  # type: ignore[attr-defined]
+
+    @property
+    def n_samples(self) -> int:
+        """Number of samples over the horizon, ``t = 0`` included."""
+        return int(self.model.n_samples)
+
+    def to_core(self) -> dict:
+        """The plain-data layout the Rust core reads."""
+        return {
+            "plant": self.plant.to_core(),
+            "l1": self.l1.to_core(self.plant.n),
+            "schedule": self.schedule.to_core(),
+            "reference": self.reference.to_core(),
+            "t_end": self.t_end,
+            "dt": self.dt,
+            "sample_dt": self.sample_dt,
+            "gamma1": self.gamma1,
+            "gamma2": self.gamma2,
+        }
+
+    def to_dict(self) -> dict:
+        """A JSON-friendly description (complex poles as ``[re, im]``)."""
+        d = self.to_core()
+        d["name"] = self.name
+        return d
+
+    def describe(self) -> dict:
+        """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``."""
+        m = self.model
+        return {
+            "km": np.asarray(m.km),
+            "Am": np.asarray(m.am),
+            "P": np.asarray(m.p),
+            "kg": float(m.kg),
+            "poles": np.asarray([complex(re, im) for re, im in m.poles]),
+        }
+

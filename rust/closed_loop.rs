@@ -1,0 +1,213 @@
+//! The state layout and right-hand side of the whole loop: plant, input channel, unmodeled
+//! block, predictor, adaptive laws and control-law filter.
+//!
+//! State vector (only the parts a model has are present):
+//! `[x (n) | ua (lag: 1) | ζ (unmodeled order) | x̂ (n) | ω̂ θ̂ σ̂ | ξ (filter order)]`.
+
+use crate::integrate::System;
+use crate::l1::adaptive_laws;
+use crate::lti::MAX_ORDER;
+use crate::model::Model;
+use crate::plant::{dot, InputChannel, MAX_N};
+
+/// Capacity of the fixed-size state buffer.
+pub const MAX_STATE: usize = 2 * MAX_N + 1 + MAX_ORDER + 3 + MAX_ORDER;
+
+/// The closed-loop state in a fixed-size buffer.
+pub type State = [f64; MAX_STATE];
+
+/// Offsets of each part of the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub n: usize,
+    /// Offset of the input-lag state `ua`, if the channel is a lag.
+    pub ua: Option<usize>,
+    pub zeta: usize,
+    pub zeta_len: usize,
+    pub x_hat: usize,
+    /// Offset of ω̂; θ̂ and σ̂ follow.
+    pub est: usize,
+    pub xi: usize,
+    pub xi_len: usize,
+    pub dim: usize,
+}
+
+impl Layout {
+    /// The layout for `model`.
+    pub fn of(model: &Model) -> Self {
+        let n = model.plant.n;
+        let mut next = n;
+        let ua = match model.plant.channel {
+            InputChannel::Lag { .. } => {
+                next += 1;
+                Some(n)
+            }
+            _ => None,
+        };
+        let zeta = next;
+        let zeta_len = model
+            .plant
+            .unmodeled
+            .as_ref()
+            .map_or(0, |u| u.block.order());
+        next += zeta_len;
+        let x_hat = next;
+        next += n;
+        let est = next;
+        next += 3;
+        let xi = next;
+        let xi_len = model.l1.filter.order();
+        next += xi_len;
+        Layout {
+            n,
+            ua,
+            zeta,
+            zeta_len,
+            x_hat,
+            est,
+            xi,
+            xi_len,
+            dim: next,
+        }
+    }
+}
+
+/// Signals computed alongside the derivative, at the same `(t, state)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Signals {
+    /// Adaptive control `u_ad`.
+    pub u_ad: f64,
+    /// Total plant input `u = u_ad − kmᵀ x`.
+    pub u: f64,
+    /// Reference `r` and its rate `ṙ`.
+    pub r: f64,
+    pub dr: f64,
+}
+
+/// The closed loop with the feedback gain `k` currently held.
+#[derive(Debug, Clone)]
+pub struct ClosedLoop<'a> {
+    pub model: &'a Model,
+    pub layout: Layout,
+    /// The filter gain `k` in force (zero-order hold between schedule updates).
+    pub k: f64,
+}
+
+impl<'a> ClosedLoop<'a> {
+    /// The loop for `model` with gain `k`.
+    pub fn new(model: &'a Model, k: f64) -> Self {
+        ClosedLoop {
+            model,
+            layout: Layout::of(model),
+            k,
+        }
+    }
+
+    /// Zero initial state except ω̂(0) = 1 (clamped into its set if the set excludes 1).
+    pub fn initial_state(&self) -> State {
+        let mut s = [0.0; MAX_STATE];
+        s[self.layout.est] = self.model.l1.omega_set.clamp(1.0).0;
+        s
+    }
+
+    /// `u_ad` read from the filter state.
+    #[inline]
+    pub fn u_ad(&self, s: &[f64]) -> f64 {
+        let l = &self.layout;
+        self.model.l1.filter.output(&s[l.xi..l.xi + l.xi_len], 0.0)
+    }
+
+    /// Total plant input `u = u_ad − kmᵀx` at state `s`.
+    #[inline]
+    pub fn total_input(&self, s: &[f64]) -> f64 {
+        self.model.plant.total_input(self.u_ad(s), &s[..self.layout.n])
+    }
+
+    /// Writes the derivative of the whole loop into `ds` and returns the signals used.
+    #[inline]
+    pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) -> Signals {
+        let m = self.model;
+        let plant = &m.plant;
+        let ctrl = &m.l1;
+        let l = &self.layout;
+        let n = l.n;
+        let x = &s[..n];
+
+        let u_ad = self.u_ad(s);
+        let u = u_ad - dot(&plant.km[..n], x);
+        let w_in = match plant.channel {
+            InputChannel::Identity => u,
+            InputChannel::Gain(g) => g * u,
+            InputChannel::Lag { omega_a } => {
+                let ua_idx = l.ua.unwrap_or(n);
+                ds[ua_idx] = omega_a * (u - s[ua_idx]);
+                s[ua_idx]
+            }
+        };
+        let z = match &plant.unmodeled {
+            Some(um) => {
+                let v = um.drive.eval(x, t);
+                let zeta = &s[l.zeta..l.zeta + l.zeta_len];
+                um.block.derivative(zeta, v, &mut ds[l.zeta..l.zeta + l.zeta_len]);
+                um.block.output(zeta, v)
+            }
+            None => 0.0,
+        };
+        let drive = w_in + plant.nonlinearity.eval(x, z, t);
+        for i in 0..n {
+            ds[i] = dot(&plant.a[i][..n], x) + plant.b[i] * drive;
+        }
+
+        let x_hat = &s[l.x_hat..l.x_hat + n];
+        let mut x_inf = 0.0f64;
+        let mut xt_pb = 0.0;
+        for i in 0..n {
+            x_inf = x_inf.max(x[i].abs());
+            xt_pb += (x_hat[i] - x[i]) * ctrl.pb[i];
+        }
+        let (w, th, sg) = (s[l.est], s[l.est + 1], s[l.est + 2]);
+        let eta = w * u_ad + th * x_inf + sg;
+        for i in 0..n {
+            ds[l.x_hat + i] = dot(&ctrl.am[i][..n], x_hat) + plant.b[i] * eta;
+        }
+        let rates = adaptive_laws(ctrl, [w, th, sg], xt_pb, u_ad, x_inf);
+        ds[l.est..l.est + 3].copy_from_slice(&rates);
+
+        let (r, dr) = m.reference.eval(t);
+        ctrl.filter.derivative(
+            &s[l.xi..l.xi + l.xi_len],
+            -self.k * (eta - ctrl.kg * r),
+            &mut ds[l.xi..l.xi + l.xi_len],
+        );
+        Signals { u_ad, u, r, dr }
+    }
+
+    /// Clamps the three estimates into their sets; returns how many moved.
+    #[inline]
+    pub fn clamp_estimates(&self, s: &mut [f64]) -> u32 {
+        let e = self.layout.est;
+        let sets = [
+            &self.model.l1.omega_set,
+            &self.model.l1.theta_set,
+            &self.model.l1.sigma_set,
+        ];
+        let mut moved = 0;
+        for (i, set) in sets.iter().enumerate() {
+            let (v, hit) = set.clamp(s[e + i]);
+            s[e + i] = v;
+            moved += hit as u32;
+        }
+        moved
+    }
+}
+
+impl System for ClosedLoop<'_> {
+    fn dim(&self) -> usize {
+        self.layout.dim
+    }
+
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.eval(t, y, dy);
+    }
+}

@@ -1,0 +1,472 @@
+//! `ModelSpec` (plain data, as a user writes it) and `Model` (validated, designed,
+//! immutable, shared by every simulation of a batch).
+//!
+//! All validation happens in [`Model::new`], once: a `Model` that exists is runnable.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::design::{self, Pole};
+use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
+use crate::l1::L1Controller;
+use crate::lti::Siso;
+use crate::nonlinearity::{Drive, Nonlinearity};
+use crate::plant::{InputChannel, Plant, Unmodeled, MAX_N};
+use crate::projection::ProjectionSet;
+use crate::reference::Reference;
+
+/// How the nominal feedback `km` is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Feedback {
+    /// Desired poles of `Am = A − b kmᵀ`; `km` by Ackermann's formula.
+    Poles(Vec<Pole>),
+    /// `km` directly (`km = 0` with a Hurwitz `A` is the "A = Am" form).
+    Gains(Vec<f64>),
+}
+
+/// Unmodeled dynamics as a transfer function (coefficients highest power first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnmodeledSpec {
+    pub num: Vec<f64>,
+    pub den: Vec<f64>,
+    pub drive: Drive,
+}
+
+/// The plant as given (SPEC §1). `a` is `n × n` row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantSpec {
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+    pub c: Vec<f64>,
+    pub feedback: Feedback,
+    pub channel: InputChannel,
+    pub unmodeled: Option<UnmodeledSpec>,
+    pub nonlinearity: Nonlinearity,
+}
+
+/// L1 settings (SPEC §2). `q` is `n × n` row-major; the filter `D(s)` as coefficient lists.
+#[derive(Debug, Clone, PartialEq)]
+pub struct L1Spec {
+    pub gamma: f64,
+    pub q: Vec<f64>,
+    pub omega_bounds: [f64; 2],
+    pub theta_bound: f64,
+    pub sigma_bound: f64,
+    pub eps: f64,
+    pub filter_num: Vec<f64>,
+    pub filter_den: Vec<f64>,
+}
+
+/// Gain-schedule settings (SPEC §3): the fixed gain and the fuzzy schedule's constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduleSpec {
+    /// Fixed feedback gain `k` (also used when `|e| ≤ ke` or no rule fires).
+    pub k_fixed: f64,
+    /// Input normalisation `e_n = min(kp |e|, 1)`.
+    pub kp: f64,
+    /// Input normalisation `ė_n = min(kd |ė|, 1)`.
+    pub kd: f64,
+    /// The fuzzy gain is used only while `|e| > ke`.
+    pub ke: f64,
+    /// Gain update period in s (zero-order hold in between).
+    pub gain_period: f64,
+}
+
+/// Everything that defines one experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelSpec {
+    pub plant: PlantSpec,
+    pub l1: L1Spec,
+    pub schedule: ScheduleSpec,
+    pub reference: Reference,
+    /// Horizon in s.
+    pub t_end: f64,
+    /// Integration step in s.
+    pub dt: f64,
+    /// Sampling period of the objective and the recorded trajectory, in s.
+    pub sample_dt: f64,
+    /// Objective weights `J = Σ γ₁ e² + γ₂ u²`.
+    pub gamma1: f64,
+    pub gamma2: f64,
+}
+
+impl ModelSpec {
+    /// The paper's test case 1, 2 or 3 (SPEC §1), 8 s, RK4 at `dt` = 1e-5 (2e-6 for case 3).
+    pub fn paper(case: u32) -> Result<Self> {
+        let re = match case {
+            1 | 2 => -21.0,
+            3 => -84.0,
+            _ => {
+                return Err(CoreError::OutOfRange {
+                    field: "case".into(),
+                    value: case as f64,
+                    allowed: "1, 2 or 3".into(),
+                })
+            }
+        };
+        let (nonlinearity, unmodeled) = if case == 1 {
+            (Nonlinearity::Paper1, None)
+        } else {
+            (
+                Nonlinearity::Paper2,
+                Some(UnmodeledSpec {
+                    num: vec![1.0, -1.0],
+                    den: vec![1.0, 3.0, 2.0],
+                    drive: Drive::Paper2,
+                }),
+            )
+        };
+        Ok(ModelSpec {
+            plant: PlantSpec {
+                a: vec![0.0, 1.0, 0.0, 0.0],
+                b: vec![0.0, 1.0],
+                c: vec![1.0, 0.0],
+                feedback: Feedback::Poles(vec![Pole { re, im: 0.743 }, Pole { re, im: -0.743 }]),
+                channel: InputChannel::Lag { omega_a: 75.0 },
+                unmodeled,
+                nonlinearity,
+            },
+            l1: L1Spec {
+                gamma: 1e6,
+                q: vec![1.0, 0.0, 0.0, 1.0],
+                omega_bounds: [0.1, 10.0],
+                theta_bound: 10.0,
+                sigma_bound: 100.0,
+                eps: 0.1,
+                filter_num: vec![1.0],
+                filter_den: vec![1.0, 0.0],
+            },
+            schedule: ScheduleSpec {
+                k_fixed: 20.0,
+                kp: 0.1,
+                kd: 0.05,
+                ke: 0.1,
+                gain_period: 1e-3,
+            },
+            reference: Reference::paper(),
+            t_end: 8.0,
+            dt: if case == 3 { 2e-6 } else { 1e-5 },
+            sample_dt: 0.01,
+            gamma1: 1.0,
+            gamma2: 1e-3,
+        })
+    }
+}
+
+/// Step counts derived from the timing of a spec.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    pub dt: f64,
+    pub t_end: f64,
+    pub n_steps: u64,
+    pub steps_per_sample: u64,
+    pub steps_per_gain: u64,
+}
+
+/// A validated, designed model: immutable, `Send + Sync`, shared by all threads of a batch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub plant: Plant,
+    pub l1: L1Controller,
+    pub schedule: ScheduleSpec,
+    pub reference: Reference,
+    pub timing: Timing,
+    pub sample_dt: f64,
+    pub gamma1: f64,
+    pub gamma2: f64,
+    /// `P` (row-major `n × n`), kept for reporting.
+    pub p: Vec<f64>,
+}
+
+/// Largest number of recorded samples a single simulation may ask for.
+pub const MAX_SAMPLES: u64 = 50_000_000;
+
+fn square(field: &str, v: &[f64], n: usize) -> Result<DMatrix<f64>> {
+    if v.len() != n * n {
+        return Err(CoreError::shape(
+            field,
+            format!("{n}x{n} = {} entries", n * n),
+            format!("{} entries", v.len()),
+        ));
+    }
+    check_all_finite(field, v)?;
+    Ok(DMatrix::from_row_slice(n, n, v))
+}
+
+fn vector(field: &str, v: &[f64], n: usize) -> Result<DVector<f64>> {
+    if v.len() != n {
+        return Err(CoreError::shape(
+            field,
+            format!("{n} entries"),
+            format!("{}", v.len()),
+        ));
+    }
+    check_all_finite(field, v)?;
+    Ok(DVector::from_column_slice(v))
+}
+
+/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative).
+fn ratio(field: &str, period: f64, dt: f64) -> Result<u64> {
+    let q = period / dt;
+    let k = q.round();
+    if k < 1.0 || (q - k).abs() > 1e-9 * q.max(1.0) {
+        return Err(CoreError::invalid(
+            field,
+            format!("{period} s must be a positive integer multiple of dt = {dt} s"),
+        ));
+    }
+    Ok(k as u64)
+}
+
+fn to_fixed_matrix(m: &DMatrix<f64>) -> [[f64; MAX_N]; MAX_N] {
+    let mut out = [[0.0; MAX_N]; MAX_N];
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            out[i][j] = m[(i, j)];
+        }
+    }
+    out
+}
+
+fn to_fixed_vector(v: &DVector<f64>) -> [f64; MAX_N] {
+    let mut out = [0.0; MAX_N];
+    out[..v.len()].copy_from_slice(v.as_slice());
+    out
+}
+
+fn validate_timing(spec: &ModelSpec) -> Result<Timing> {
+    check_positive("dt", spec.dt)?;
+    check_positive("t_end", spec.t_end)?;
+    check_positive("sample_dt", spec.sample_dt)?;
+    check_positive("schedule.gain_period", spec.schedule.gain_period)?;
+    let n_steps = ratio("t_end", spec.t_end, spec.dt)?;
+    let steps_per_sample = ratio("sample_dt", spec.sample_dt, spec.dt)?;
+    let steps_per_gain = ratio("schedule.gain_period", spec.schedule.gain_period, spec.dt)?;
+    if n_steps / steps_per_sample + 1 > MAX_SAMPLES {
+        return Err(CoreError::OutOfRange {
+            field: "sample_dt".into(),
+            value: spec.sample_dt,
+            allowed: format!("at most {MAX_SAMPLES} samples over t_end"),
+        });
+    }
+    Ok(Timing {
+        dt: spec.dt,
+        t_end: spec.t_end,
+        n_steps,
+        steps_per_sample,
+        steps_per_gain,
+    })
+}
+
+fn validate_schedule(s: &ScheduleSpec) -> Result<()> {
+    check_positive("schedule.k_fixed", s.k_fixed)?;
+    check_positive("schedule.kp", s.kp)?;
+    check_positive("schedule.kd", s.kd)?;
+    check_finite("schedule.ke", s.ke)?;
+    if s.ke < 0.0 {
+        return Err(CoreError::OutOfRange {
+            field: "schedule.ke".into(),
+            value: s.ke,
+            allowed: ">= 0".into(),
+        });
+    }
+    Ok(())
+}
+
+fn build_plant(p: &PlantSpec) -> Result<(Plant, DMatrix<f64>, DVector<f64>, DVector<f64>)> {
+    let n = p.b.len();
+    if n == 0 || n > MAX_N {
+        return Err(CoreError::OutOfRange {
+            field: "plant.b".into(),
+            value: n as f64,
+            allowed: format!("1 to {MAX_N} states"),
+        });
+    }
+    let a = square("plant.A", &p.a, n)?;
+    let b = vector("plant.b", &p.b, n)?;
+    let c = vector("plant.c", &p.c, n)?;
+    let km = match &p.feedback {
+        Feedback::Poles(poles) => design::place_poles(&a, &b, poles)?,
+        Feedback::Gains(k) => vector("plant.km", k, n)?,
+    };
+    let channel = p.channel;
+    match channel {
+        InputChannel::Identity => {}
+        InputChannel::Lag { omega_a } => check_positive("plant.input_channel.omega_a", omega_a)?,
+        InputChannel::Gain(g) => {
+            check_finite("plant.input_channel.gain", g)?;
+            if g == 0.0 {
+                return Err(CoreError::OutOfRange {
+                    field: "plant.input_channel.gain".into(),
+                    value: g,
+                    allowed: "non-zero".into(),
+                });
+            }
+        }
+    }
+    p.nonlinearity.validate(n)?;
+    let unmodeled = match &p.unmodeled {
+        None => {
+            if p.nonlinearity.uses_z() {
+                return Err(CoreError::invalid(
+                    "plant.unmodeled",
+                    "this nonlinearity reads z, so the unmodeled block must be given",
+                ));
+            }
+            None
+        }
+        Some(u) => {
+            let block = Siso::from_tf("plant.unmodeled", &u.num, &u.den, false)?;
+            block.check_stable("plant.unmodeled")?;
+            u.drive.validate(n)?;
+            Some(Unmodeled {
+                block,
+                drive: u.drive.clone(),
+            })
+        }
+    };
+    let plant = Plant {
+        n,
+        a: to_fixed_matrix(&a),
+        b: to_fixed_vector(&b),
+        c: to_fixed_vector(&c),
+        km: to_fixed_vector(&km),
+        channel,
+        unmodeled,
+        nonlinearity: p.nonlinearity.clone(),
+    };
+    Ok((plant, a, b, c))
+}
+
+impl Model {
+    /// Validates `spec` and designs the controller (km, Am, P, kg).
+    pub fn new(spec: &ModelSpec) -> Result<Self> {
+        let timing = validate_timing(spec)?;
+        validate_schedule(&spec.schedule)?;
+        spec.reference.validate()?;
+        for (field, v) in [("gamma1", spec.gamma1), ("gamma2", spec.gamma2)] {
+            check_finite(field, v)?;
+            if v < 0.0 {
+                return Err(CoreError::OutOfRange {
+                    field: field.into(),
+                    value: v,
+                    allowed: ">= 0".into(),
+                });
+            }
+        }
+        let (plant, a, b, c) = build_plant(&spec.plant)?;
+        let n = plant.n;
+        let km = DVector::from_column_slice(&plant.km[..n]);
+        let am = &a - &b * km.transpose();
+        design::check_hurwitz("plant", &am)?;
+
+        let l1 = &spec.l1;
+        check_positive("l1.gamma", l1.gamma)?;
+        check_positive("l1.eps", l1.eps)?;
+        check_positive("l1.theta_bound", l1.theta_bound)?;
+        check_positive("l1.sigma_bound", l1.sigma_bound)?;
+        let [wl, wu] = l1.omega_bounds;
+        check_finite("l1.omega_bounds", wl)?;
+        check_finite("l1.omega_bounds", wu)?;
+        if !(wl > 0.0) {
+            return Err(CoreError::OutOfRange {
+                field: "l1.omega_bounds".into(),
+                value: wl,
+                allowed: "0 < lower < upper (the filter gain omega*k must stay positive)"
+                    .into(),
+            });
+        }
+        if !(wu > wl) {
+            return Err(CoreError::OutOfRange {
+                field: "l1.omega_bounds".into(),
+                value: wu,
+                allowed: format!("upper > lower = {wl}"),
+            });
+        }
+        let q = square("l1.Q", &l1.q, n)?;
+        if !design::is_spd(&q) {
+            return Err(CoreError::invalid(
+                "l1.Q",
+                "Q must be symmetric positive definite",
+            ));
+        }
+        let p = design::lyapunov(&am, &q)?;
+        let kg = design::feedforward_gain(&am, &b, &c)?;
+        let pb = &p * &b;
+        let filter = Siso::from_tf("l1.filter", &l1.filter_num, &l1.filter_den, true)?;
+
+        let controller = L1Controller {
+            am: to_fixed_matrix(&am),
+            pb: to_fixed_vector(&pb),
+            kg,
+            gamma: l1.gamma,
+            omega_set: ProjectionSet::new(wl, wu, l1.eps),
+            theta_set: ProjectionSet::symmetric(l1.theta_bound, l1.eps),
+            sigma_set: ProjectionSet::symmetric(l1.sigma_bound, l1.eps),
+            filter,
+        };
+        let mut p_rows = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                p_rows.push(p[(i, j)]);
+            }
+        }
+        Ok(Model {
+            plant,
+            l1: controller,
+            schedule: spec.schedule.clone(),
+            reference: spec.reference.clone(),
+            timing,
+            sample_dt: spec.sample_dt,
+            gamma1: spec.gamma1,
+            gamma2: spec.gamma2,
+            p: p_rows,
+        })
+    }
+
+    /// Number of recorded samples over the horizon (including `t = 0`).
+    pub fn n_samples(&self) -> usize {
+        (self.timing.n_steps / self.timing.steps_per_sample + 1) as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_models_design() {
+        for case in 1..=3 {
+            let m = Model::new(&ModelSpec::paper(case).unwrap()).unwrap();
+            let want = if case == 3 { 7056.552049 } else { 441.552049 };
+            assert!((m.plant.km[0] - want).abs() < 1e-8);
+            assert!((m.l1.kg - want).abs() < 1e-6);
+            assert_eq!(m.n_samples(), 801);
+        }
+    }
+
+    #[test]
+    fn velocity_output_is_rejected_with_reason() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.plant.c = vec![0.0, 1.0];
+        let e = Model::new(&s).unwrap_err();
+        assert_eq!(e.field(), Some("plant.c"));
+        assert!(e.to_string().contains("zero DC gain"));
+    }
+
+    #[test]
+    fn timing_must_be_multiples() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.sample_dt = 0.010_003;
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("sample_dt"));
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.dt = -1.0;
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("dt"));
+    }
+
+    #[test]
+    fn omega_lower_bound_must_be_positive() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.l1.omega_bounds = [0.0, 10.0];
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("l1.omega_bounds"));
+    }
+}

@@ -1,0 +1,242 @@
+//! Python dict → [`ModelSpec`]: the scenario crosses the boundary once per call as plain
+//! numbers and lists (`Scenario.to_core()` on the Python side writes this layout).
+//!
+//! Missing keys and values of the wrong type become `CoreError`s naming the dotted field,
+//! so they surface as the same typed exceptions as the core's own validation.
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::design::Pole;
+use crate::error::{CoreError, Result};
+use crate::model::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
+use crate::nonlinearity::{Drive, Nonlinearity};
+use crate::plant::InputChannel;
+use crate::reference::Reference;
+
+/// A dict together with its dotted path, for error messages.
+struct Section<'py> {
+    dict: Bound<'py, PyDict>,
+    path: String,
+}
+
+impl<'py> Section<'py> {
+    fn field(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn any(&self, key: &str) -> Result<Bound<'py, PyAny>> {
+        match self.dict.get_item(key) {
+            Ok(Some(v)) => Ok(v),
+            _ => Err(CoreError::invalid(self.field(key), "missing")),
+        }
+    }
+
+    fn optional(&self, key: &str) -> Option<Bound<'py, PyAny>> {
+        match self.dict.get_item(key) {
+            Ok(Some(v)) if !v.is_none() => Some(v),
+            _ => None,
+        }
+    }
+
+    fn section(&self, key: &str) -> Result<Section<'py>> {
+        let v = self.any(key)?;
+        section_of(&v, self.field(key))
+    }
+
+    fn f64(&self, key: &str) -> Result<f64> {
+        self.any(key)?
+            .extract::<f64>()
+            .map_err(|_| CoreError::invalid(self.field(key), "must be a real number"))
+    }
+
+    fn str(&self, key: &str) -> Result<String> {
+        self.any(key)?
+            .extract::<String>()
+            .map_err(|_| CoreError::invalid(self.field(key), "must be a string"))
+    }
+
+    fn vec(&self, key: &str) -> Result<Vec<f64>> {
+        vector_of(&self.any(key)?, &self.field(key))
+    }
+
+    /// A square or rectangular matrix given as a list of rows, flattened row-major.
+    fn matrix(&self, key: &str) -> Result<Vec<f64>> {
+        let field = self.field(key);
+        let rows: Vec<Vec<f64>> = self
+            .any(key)?
+            .extract()
+            .map_err(|_| CoreError::shape(&field, "a 2-D array of numbers", "something else"))?;
+        let width = rows.first().map_or(0, Vec::len);
+        if rows.iter().any(|r| r.len() != width) {
+            return Err(CoreError::shape(&field, "rows of equal length", "ragged rows"));
+        }
+        if rows.len() != width {
+            return Err(CoreError::shape(
+                &field,
+                "a square matrix",
+                format!("{}x{}", rows.len(), width),
+            ));
+        }
+        Ok(rows.into_iter().flatten().collect())
+    }
+}
+
+fn section_of<'py>(v: &Bound<'py, PyAny>, path: String) -> Result<Section<'py>> {
+    let dict = v
+        .cast::<PyDict>()
+        .map_err(|_| CoreError::invalid(&path, "must be a mapping"))?
+        .clone();
+    Ok(Section { dict, path })
+}
+
+fn vector_of(v: &Bound<'_, PyAny>, field: &str) -> Result<Vec<f64>> {
+    v.extract::<Vec<f64>>()
+        .map_err(|_| CoreError::shape(field, "a 1-D array of numbers", "something else"))
+}
+
+fn unknown(field: String, kind: &str, allowed: &str) -> CoreError {
+    CoreError::invalid(field, format!("unknown kind {kind:?}, allowed: {allowed}"))
+}
+
+fn nonlinearity(s: &Section<'_>) -> Result<Nonlinearity> {
+    let kind = s.str("kind")?;
+    Ok(match kind.as_str() {
+        "zero" => Nonlinearity::Zero,
+        "paper1" => Nonlinearity::Paper1,
+        "paper2" => Nonlinearity::Paper2,
+        "linear" => Nonlinearity::Linear(s.vec("weights")?),
+        _ => {
+            return Err(unknown(
+                s.field("kind"),
+                &kind,
+                "zero, paper1, paper2, linear",
+            ))
+        }
+    })
+}
+
+fn drive(s: &Section<'_>) -> Result<Drive> {
+    let kind = s.str("kind")?;
+    Ok(match kind.as_str() {
+        "paper2" => Drive::Paper2,
+        "linear" => Drive::Linear(s.vec("weights")?),
+        _ => return Err(unknown(s.field("kind"), &kind, "paper2, linear")),
+    })
+}
+
+fn channel(s: &Section<'_>) -> Result<InputChannel> {
+    let kind = s.str("kind")?;
+    Ok(match kind.as_str() {
+        "identity" => InputChannel::Identity,
+        "lag" => InputChannel::Lag {
+            omega_a: s.f64("omega_a")?,
+        },
+        "gain" => InputChannel::Gain(s.f64("gain")?),
+        _ => return Err(unknown(s.field("kind"), &kind, "identity, lag, gain")),
+    })
+}
+
+fn plant(s: &Section<'_>) -> Result<PlantSpec> {
+    let feedback = match (s.optional("poles"), s.optional("km")) {
+        (Some(p), None) => {
+            let field = s.field("poles");
+            let pairs: Vec<[f64; 2]> = p.extract().map_err(|_| {
+                CoreError::shape(&field, "a list of [re, im] pairs", "something else")
+            })?;
+            Feedback::Poles(pairs.into_iter().map(|[re, im]| Pole { re, im }).collect())
+        }
+        (None, Some(k)) => Feedback::Gains(vector_of(&k, &s.field("km"))?),
+        _ => {
+            return Err(CoreError::invalid(
+                s.field("poles"),
+                "give exactly one of poles or km",
+            ))
+        }
+    };
+    let unmodeled = match s.optional("unmodeled") {
+        None => None,
+        Some(u) => {
+            let u = section_of(&u, s.field("unmodeled"))?;
+            Some(UnmodeledSpec {
+                num: u.vec("num")?,
+                den: u.vec("den")?,
+                drive: drive(&u.section("drive")?)?,
+            })
+        }
+    };
+    Ok(PlantSpec {
+        a: s.matrix("A")?,
+        b: s.vec("b")?,
+        c: s.vec("c")?,
+        feedback,
+        channel: channel(&s.section("input_channel")?)?,
+        unmodeled,
+        nonlinearity: nonlinearity(&s.section("nonlinearity")?)?,
+    })
+}
+
+fn l1(s: &Section<'_>) -> Result<L1Spec> {
+    let bounds = s.vec("omega_bounds")?;
+    if bounds.len() != 2 {
+        return Err(CoreError::shape(
+            s.field("omega_bounds"),
+            "[lower, upper]",
+            format!("{} numbers", bounds.len()),
+        ));
+    }
+    Ok(L1Spec {
+        gamma: s.f64("gamma")?,
+        q: s.matrix("Q")?,
+        omega_bounds: [bounds[0], bounds[1]],
+        theta_bound: s.f64("theta_bound")?,
+        sigma_bound: s.f64("sigma_bound")?,
+        eps: s.f64("eps")?,
+        filter_num: s.vec("filter_num")?,
+        filter_den: s.vec("filter_den")?,
+    })
+}
+
+fn reference(s: &Section<'_>) -> Result<Reference> {
+    let kind = s.str("kind")?;
+    Ok(match kind.as_str() {
+        "cosine" => Reference::Cosine {
+            amplitude: s.f64("amplitude")?,
+            omega: s.f64("omega")?,
+            phase: s.f64("phase")?,
+            offset: s.f64("offset")?,
+        },
+        "step" => Reference::Step {
+            value: s.f64("value")?,
+            start: s.f64("start")?,
+        },
+        _ => return Err(unknown(s.field("kind"), &kind, "cosine, step")),
+    })
+}
+
+/// Reads a full model spec from the dict written by `Scenario.to_core()`.
+pub fn model_spec(obj: &Bound<'_, PyAny>) -> Result<ModelSpec> {
+    let s = section_of(obj, String::new())?;
+    let sched = s.section("schedule")?;
+    Ok(ModelSpec {
+        plant: plant(&s.section("plant")?)?,
+        l1: l1(&s.section("l1")?)?,
+        schedule: ScheduleSpec {
+            k_fixed: sched.f64("k_fixed")?,
+            kp: sched.f64("kp")?,
+            kd: sched.f64("kd")?,
+            ke: sched.f64("ke")?,
+            gain_period: sched.f64("gain_period")?,
+        },
+        reference: reference(&s.section("reference")?)?,
+        t_end: s.f64("t_end")?,
+        dt: s.f64("dt")?,
+        sample_dt: s.f64("sample_dt")?,
+        gamma1: s.f64("gamma1")?,
+        gamma2: s.f64("gamma2")?,
+    })
+}

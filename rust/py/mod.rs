@@ -1,0 +1,283 @@
+//! The Python extension `fuzzy_l1._core`: the only code in the crate that knows Python.
+//!
+//! Pattern of every heavy call: extract owned Rust values, run the core on a worker
+//! thread with the interpreter lock released, and wake every few tens of milliseconds to
+//! let Python deliver signals; Ctrl-C sets the core's cancel flag and raises
+//! `KeyboardInterrupt`.
+
+mod convert;
+mod errors;
+mod fuzzy;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Duration;
+
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::batch;
+use crate::design;
+use crate::error::CoreError;
+use crate::fuzzy::{paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS};
+use crate::model::Model;
+use crate::schedule::GainSchedule;
+use crate::simulate::simulate as core_simulate;
+
+use errors::{to_pyerr, IntoPyResult};
+use fuzzy::PyFuzzySystem;
+
+/// A validated, designed model (immutable).
+#[pyclass(name = "Model", module = "fuzzy_l1._core", frozen)]
+struct PyModel {
+    inner: Arc<Model>,
+}
+
+fn rows(v: &[f64], n: usize) -> Vec<Vec<f64>> {
+    v.chunks(n).map(<[f64]>::to_vec).collect()
+}
+
+#[pymethods]
+impl PyModel {
+    /// Builds the model from the dict of `Scenario.to_core()`; raises typed errors.
+    #[new]
+    fn new(spec: Bound<'_, PyAny>) -> PyResult<Self> {
+        let spec = convert::model_spec(&spec).into_py_result()?;
+        let model = Model::new(&spec).into_py_result()?;
+        Ok(PyModel {
+            inner: Arc::new(model),
+        })
+    }
+
+    /// Plant order n.
+    #[getter]
+    fn n(&self) -> usize {
+        self.inner.plant.n
+    }
+
+    /// Nominal feedback km, shape (n,).
+    #[getter]
+    fn km(&self) -> Vec<f64> {
+        self.inner.plant.km[..self.inner.plant.n].to_vec()
+    }
+
+    /// Desired closed loop Am = A − b kmᵀ, n × n.
+    #[getter]
+    fn am(&self) -> Vec<Vec<f64>> {
+        let n = self.inner.plant.n;
+        (0..n).map(|i| self.inner.l1.am[i][..n].to_vec()).collect()
+    }
+
+    /// Lyapunov matrix P, n × n.
+    #[getter]
+    fn p(&self) -> Vec<Vec<f64>> {
+        rows(&self.inner.p, self.inner.plant.n)
+    }
+
+    /// Feedforward gain kg = −1/(c Am⁻¹ b).
+    #[getter]
+    fn kg(&self) -> f64 {
+        self.inner.l1.kg
+    }
+
+    /// Eigenvalues of Am as (re, im) pairs.
+    #[getter]
+    fn poles(&self) -> Vec<(f64, f64)> {
+        let n = self.inner.plant.n;
+        let am = nalgebra::DMatrix::from_fn(n, n, |i, j| self.inner.l1.am[i][j]);
+        design::eigenvalues(&am)
+            .into_iter()
+            .map(|p| (p.re, p.im))
+            .collect()
+    }
+
+    /// Samples over the horizon, t = 0 included.
+    #[getter]
+    fn n_samples(&self) -> usize {
+        self.inner.n_samples()
+    }
+
+    /// Integration steps over the horizon.
+    #[getter]
+    fn n_steps(&self) -> u64 {
+        self.inner.timing.n_steps
+    }
+}
+
+/// Runs `work` on a helper thread without the interpreter lock, polling for signals.
+fn run_interruptible<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> Result<T, CoreError> + Send,
+) -> PyResult<T> {
+    let cancel = AtomicBool::new(false);
+    let slot: (Mutex<Option<Result<T, CoreError>>>, Condvar) = (Mutex::new(None), Condvar::new());
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            let out = work(&cancel);
+            *slot.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
+            slot.1.notify_all();
+        });
+        loop {
+            let done = py.detach(|| {
+                let guard = slot.0.lock().unwrap_or_else(|e| e.into_inner());
+                let (mut guard, _) = slot
+                    .1
+                    .wait_timeout_while(guard, Duration::from_millis(50), |r| r.is_none())
+                    .unwrap_or_else(|e| e.into_inner());
+                guard.take()
+            });
+            if let Some(result) = done {
+                return result.map_err(to_pyerr);
+            }
+            if let Err(interrupt) = py.check_signals() {
+                // The worker sees the flag within a few thousand steps; the scope joins it.
+                cancel.store(true, Ordering::Relaxed);
+                return Err(interrupt);
+            }
+        }
+    })
+}
+
+fn schedule_of(system: Option<PyRef<'_, PyFuzzySystem>>) -> GainSchedule {
+    match system {
+        None => GainSchedule::Fixed,
+        Some(s) => GainSchedule::Fuzzy(s.inner.clone()),
+    }
+}
+
+/// Simulates `model` with the fixed gain (`system=None`) or a fuzzy system; returns a
+/// dict of numpy arrays (`t, r, y, e, u, u_ad, k, x, x_hat, omega_hat, theta_hat,
+/// sigma_hat`), `cost`, `metrics`, `diverged`, `t_diverged`.
+#[pyfunction]
+#[pyo3(signature = (model, system=None, record=true))]
+fn simulate<'py>(
+    py: Python<'py>,
+    model: PyRef<'py, PyModel>,
+    system: Option<PyRef<'py, PyFuzzySystem>>,
+    record: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let m = Arc::clone(&model.inner);
+    let gain = schedule_of(system);
+    let out = run_interruptible(py, |cancel| core_simulate(&m, &gain, record, Some(cancel)))?;
+    let d = PyDict::new(py);
+    let mt = &out.metrics;
+    let metrics = PyDict::new(py);
+    for (k, v) in [
+        ("cost", mt.cost),
+        ("ise", mt.ise),
+        ("iae", mt.iae),
+        ("rms_e", mt.rms_e),
+        ("max_abs_e", mt.max_abs_e),
+        ("max_abs_u", mt.max_abs_u),
+        ("peak_abs_u", mt.peak_abs_u),
+        ("tv_u", mt.tv_u),
+        ("k_min", mt.k_min),
+        ("k_max", mt.k_max),
+    ] {
+        metrics.set_item(k, v)?;
+    }
+    for (k, v) in [
+        ("clamp_count", mt.clamp_count),
+        ("no_rule_count", mt.no_rule_count),
+        ("gain_updates", mt.gain_updates),
+        ("n_samples", mt.n_samples),
+        ("steps", mt.steps),
+    ] {
+        metrics.set_item(k, v)?;
+    }
+    d.set_item("cost", mt.cost)?;
+    d.set_item("metrics", metrics)?;
+    d.set_item("diverged", out.diverged)?;
+    d.set_item("t_diverged", out.t_diverged)?;
+    if let Some(tr) = out.trajectory {
+        let n = tr.n;
+        let ns = tr.t.len();
+        for (k, v) in [
+            ("t", tr.t),
+            ("r", tr.r),
+            ("y", tr.y),
+            ("e", tr.e),
+            ("u", tr.u),
+            ("u_ad", tr.u_ad),
+            ("k", tr.k),
+            ("omega_hat", tr.omega_hat),
+            ("theta_hat", tr.theta_hat),
+            ("sigma_hat", tr.sigma_hat),
+        ] {
+            d.set_item(k, PyArray1::from_vec(py, v))?;
+        }
+        d.set_item("x", PyArray1::from_vec(py, tr.x).reshape([ns, n])?)?;
+        d.set_item("x_hat", PyArray1::from_vec(py, tr.x_hat).reshape([ns, n])?)?;
+    }
+    Ok(d)
+}
+
+/// Costs of the paper FLC for each row of `params` (shape `(n, 9)`), on `workers`
+/// threads (None: rayon's default). Bit-identical for any thread count.
+#[pyfunction]
+#[pyo3(signature = (model, params, workers=None))]
+fn cost_batch<'py>(
+    py: Python<'py>,
+    model: PyRef<'py, PyModel>,
+    params: PyReadonlyArray2<'py, f64>,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let arr = params.as_array();
+    if arr.ncols() != 9 {
+        return Err(to_pyerr(CoreError::shape(
+            "params",
+            "shape (n, 9)",
+            format!("({}, {})", arr.nrows(), arr.ncols()),
+        )));
+    }
+    let rows: Vec<[f64; 9]> = arr
+        .rows()
+        .into_iter()
+        .map(|r| std::array::from_fn(|j| r[j]))
+        .collect();
+    let gains = batch::paper_schedules(&rows).into_py_result()?;
+    let m = Arc::clone(&model.inner);
+    let costs = run_interruptible(py, |cancel| {
+        batch::with_threads(workers, || batch::cost_batch(&m, &gains, cancel))?
+    })?;
+    Ok(PyArray1::from_vec(py, costs))
+}
+
+/// Cost of one fuzzy system (or the fixed gain) without recording a trajectory.
+#[pyfunction]
+#[pyo3(signature = (model, system=None))]
+fn cost<'py>(
+    py: Python<'py>,
+    model: PyRef<'py, PyModel>,
+    system: Option<PyRef<'py, PyFuzzySystem>>,
+) -> PyResult<f64> {
+    let m = Arc::clone(&model.inner);
+    let gain = schedule_of(system);
+    run_interruptible(py, |cancel| {
+        core_simulate(&m, &gain, false, Some(cancel)).map(|o| o.metrics.cost)
+    })
+}
+
+/// The five paper output triangles (rows Z, VS, S, L, VL) from the 9 parameters.
+#[pyfunction]
+fn py_paper_output_mfs(params: Vec<f64>) -> PyResult<Vec<[f64; 3]>> {
+    let p = paper_params_from_slice(&params).into_py_result()?;
+    crate::fuzzy::paper_system(&p).into_py_result()?;
+    Ok(paper_output_mfs(&p).to_vec())
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyModel>()?;
+    m.add_class::<PyFuzzySystem>()?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(cost_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(cost, m)?)?;
+    let f = wrap_pyfunction!(py_paper_output_mfs, m)?;
+    m.add("paper_output_mfs", f)?;
+    m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
+    m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,168 @@
+//! One closed-loop run: fixed-step integration, gain updates on their grid, sampling,
+//! divergence detection (SPEC §5–§6).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
+use crate::error::{CoreError, Result};
+use crate::integrate::Rk4;
+use crate::model::Model;
+use crate::plant::dot;
+use crate::schedule::{GainSchedule, Scheduler};
+use crate::score::{divergence_penalty, Metrics, Scorer};
+
+/// A run stops as diverged when `‖x‖∞` exceeds this.
+pub const STATE_LIMIT: f64 = 1e6;
+/// A run stops as diverged when `|u|` exceeds this.
+pub const CONTROL_LIMIT: f64 = 1e12;
+
+/// How often (in steps) a run looks at its cancel flag.
+const CANCEL_POLL: u64 = 4096;
+
+/// Samples of one run, every `sample_dt` from `t = 0` (fewer if it diverged).
+/// Matrices are row-major with one row per sample.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    pub r: Vec<f64>,
+    pub y: Vec<f64>,
+    pub e: Vec<f64>,
+    pub u: Vec<f64>,
+    pub u_ad: Vec<f64>,
+    pub k: Vec<f64>,
+    /// `n_samples × n` plant states.
+    pub x: Vec<f64>,
+    /// `n_samples × n` predictor states.
+    pub x_hat: Vec<f64>,
+    pub omega_hat: Vec<f64>,
+    pub theta_hat: Vec<f64>,
+    pub sigma_hat: Vec<f64>,
+    /// Plant order, the row width of `x` and `x_hat`.
+    pub n: usize,
+}
+
+impl Trajectory {
+    fn with_capacity(samples: usize, n: usize) -> Self {
+        let v = || Vec::with_capacity(samples);
+        Trajectory {
+            t: v(),
+            r: v(),
+            y: v(),
+            e: v(),
+            u: v(),
+            u_ad: v(),
+            k: v(),
+            x: Vec::with_capacity(samples * n),
+            x_hat: Vec::with_capacity(samples * n),
+            omega_hat: v(),
+            theta_hat: v(),
+            sigma_hat: v(),
+            n,
+        }
+    }
+}
+
+/// Result of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOutcome {
+    pub metrics: Metrics,
+    pub diverged: bool,
+    /// Time (s) at which the run was stopped as diverged.
+    pub t_diverged: Option<f64>,
+    /// Present when the run was asked to record.
+    pub trajectory: Option<Trajectory>,
+}
+
+/// Simulates `model` under `gain` with the reference integrator (RK4 at `model.timing.dt`).
+///
+/// With `record = false` nothing is stored and nothing is allocated after set-up; this is
+/// the path of the batch fitness. `cancel`, when set from another thread, stops the run
+/// within a few thousand steps with [`CoreError::Cancelled`].
+pub fn simulate(
+    model: &Model,
+    gain: &GainSchedule,
+    record: bool,
+    cancel: Option<&AtomicBool>,
+) -> Result<SimOutcome> {
+    let timing = model.timing;
+    let dt = timing.dt;
+    let n = model.plant.n;
+    let mut sched = Scheduler::new(gain, &model.schedule);
+    let mut cl = ClosedLoop::new(model, model.schedule.k_fixed);
+    let mut s: State = cl.initial_state();
+    let mut rk = Rk4::<MAX_STATE>::default();
+    let mut scratch: State = [0.0; MAX_STATE];
+    let mut scorer = Scorer::new(model.gamma1, model.gamma2, model.sample_dt);
+    let mut traj = record.then(|| Trajectory::with_capacity(model.n_samples(), n));
+    let (mut clamps, mut no_rule, mut updates) = (0u64, 0u64, 0u64);
+    let mut t_div = None;
+    let mut steps = 0u64;
+
+    let mut i = 0u64;
+    loop {
+        let t = i as f64 * dt;
+        if !sched.is_fixed() && i % timing.steps_per_gain == 0 && i < timing.n_steps {
+            // ė = ṙ − c ẋ from the model itself, at the update instant.
+            let sig = cl.eval(t, &s, &mut scratch);
+            let e = sig.r - model.plant.output(&s[..n]);
+            let de = sig.dr - dot(&model.plant.c[..n], &scratch[..n]);
+            let d = sched.gain(e, de);
+            cl.k = d.k;
+            no_rule += d.no_rule as u64;
+            updates += 1;
+        }
+        if i % timing.steps_per_sample == 0 {
+            let (r, _) = model.reference.eval(t);
+            let y = model.plant.output(&s[..n]);
+            let u_ad = cl.u_ad(&s);
+            let u = model.plant.total_input(u_ad, &s[..n]);
+            scorer.sample(r - y, u, cl.k);
+            if let Some(tr) = traj.as_mut() {
+                let l = &cl.layout;
+                tr.t.push(t);
+                tr.r.push(r);
+                tr.y.push(y);
+                tr.e.push(r - y);
+                tr.u.push(u);
+                tr.u_ad.push(u_ad);
+                tr.k.push(cl.k);
+                tr.x.extend_from_slice(&s[..n]);
+                tr.x_hat.extend_from_slice(&s[l.x_hat..l.x_hat + n]);
+                tr.omega_hat.push(s[l.est]);
+                tr.theta_hat.push(s[l.est + 1]);
+                tr.sigma_hat.push(s[l.est + 2]);
+            }
+        }
+        if i == timing.n_steps {
+            break;
+        }
+        rk.step(&cl, t, dt, &mut s);
+        clamps += cl.clamp_estimates(&mut s) as u64;
+        steps += 1;
+        i += 1;
+
+        let u = cl.total_input(&s);
+        let x_inf = s[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let all_finite = s[..cl.layout.dim].iter().sum::<f64>().is_finite();
+        if !all_finite || !(x_inf <= STATE_LIMIT) || !(u.abs() <= CONTROL_LIMIT) {
+            t_div = Some(i as f64 * dt);
+            break;
+        }
+        scorer.step_peak(u.abs());
+        if i % CANCEL_POLL == 0 {
+            if let Some(c) = cancel {
+                if c.load(Ordering::Relaxed) {
+                    return Err(CoreError::Cancelled);
+                }
+            }
+        }
+    }
+
+    let penalty = t_div.map(|td| divergence_penalty(td, timing.t_end));
+    Ok(SimOutcome {
+        metrics: scorer.finish(penalty, clamps, no_rule, updates, steps),
+        diverged: t_div.is_some(),
+        t_diverged: t_div,
+        trajectory: traj,
+    })
+}
