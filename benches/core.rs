@@ -55,7 +55,9 @@ fn bench_step(c: &mut Criterion) {
 
 fn bench_fitness(c: &mut Criterion) {
     let m = model(1, 8.0);
-    let fuzzy = GainSchedule::Fuzzy(paper_system(&PAPER_REFERENCE_PARAMS).expect("FLC"));
+    let fuzzy = GainSchedule::Fuzzy(Box::new(
+        paper_system(&PAPER_REFERENCE_PARAMS).expect("FLC"),
+    ));
     let mut g = c.benchmark_group("fitness_8s_case1");
     g.sample_size(10);
     g.bench_function("fixed", |b| {

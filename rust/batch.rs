@@ -32,25 +32,27 @@ pub fn paper_schedules(rows: &[[f64; 9]]) -> Result<Vec<GainSchedule>> {
     rows.iter()
         .enumerate()
         .map(|(i, p)| {
-            paper_system(p).map(GainSchedule::Fuzzy).map_err(|e| match e {
-                CoreError::OutOfRange {
-                    field,
-                    value,
-                    allowed,
-                } => CoreError::OutOfRange {
-                    field: format!("params[{i}]: {field}"),
-                    value,
-                    allowed,
-                },
-                CoreError::NonFinite { field } => CoreError::NonFinite {
-                    field: format!("params[{i}]: {field}"),
-                },
-                CoreError::Invalid { field, reason } => CoreError::Invalid {
-                    field: format!("params[{i}]: {field}"),
-                    reason,
-                },
-                other => other,
-            })
+            paper_system(p)
+                .map(|s| GainSchedule::Fuzzy(Box::new(s)))
+                .map_err(|e| match e {
+                    CoreError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    } => CoreError::OutOfRange {
+                        field: format!("params[{i}]: {field}"),
+                        value,
+                        allowed,
+                    },
+                    CoreError::NonFinite { field } => CoreError::NonFinite {
+                        field: format!("params[{i}]: {field}"),
+                    },
+                    CoreError::Invalid { field, reason } => CoreError::Invalid {
+                        field: format!("params[{i}]: {field}"),
+                        reason,
+                    },
+                    other => other,
+                })
         })
         .collect()
 }

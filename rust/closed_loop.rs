@@ -120,7 +120,9 @@ impl<'a> ClosedLoop<'a> {
     /// Total plant input `u = u_ad − kmᵀx` at state `s`.
     #[inline]
     pub fn total_input(&self, s: &[f64]) -> f64 {
-        self.model.plant.total_input(self.u_ad(s), &s[..self.layout.n])
+        self.model
+            .plant
+            .total_input(self.u_ad(s), &s[..self.layout.n])
     }
 
     /// Writes the derivative of the whole loop into `ds` and returns the signals used.
@@ -148,7 +150,8 @@ impl<'a> ClosedLoop<'a> {
             Some(um) => {
                 let v = um.drive.eval(x, t);
                 let zeta = &s[l.zeta..l.zeta + l.zeta_len];
-                um.block.derivative(zeta, v, &mut ds[l.zeta..l.zeta + l.zeta_len]);
+                um.block
+                    .derivative(zeta, v, &mut ds[l.zeta..l.zeta + l.zeta_len]);
                 um.block.output(zeta, v)
             }
             None => 0.0,

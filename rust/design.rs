@@ -208,7 +208,16 @@ mod tests {
     #[test]
     fn ackermann_places_paper_poles() {
         let (a, b) = double_integrator();
-        let poles = [Pole { re: -21.0, im: 0.743 }, Pole { re: -21.0, im: -0.743 }];
+        let poles = [
+            Pole {
+                re: -21.0,
+                im: 0.743,
+            },
+            Pole {
+                re: -21.0,
+                im: -0.743,
+            },
+        ];
         let km = place_poles(&a, &b, &poles).unwrap();
         assert!((km[0] - 441.552049).abs() < 1e-9);
         assert!((km[1] - 42.0).abs() < 1e-12);
@@ -250,8 +259,11 @@ mod tests {
 
     #[test]
     fn unpaired_complex_pole_is_rejected() {
-        let err = poly_from_poles("p", &[Pole { re: -1.0, im: 1.0 }, Pole { re: -1.0, im: 0.0 }])
-            .unwrap_err();
+        let err = poly_from_poles(
+            "p",
+            &[Pole { re: -1.0, im: 1.0 }, Pole { re: -1.0, im: 0.0 }],
+        )
+        .unwrap_err();
         assert!(matches!(err, CoreError::Invalid { .. }));
     }
 

@@ -13,6 +13,11 @@
 //! assert!(!out.diverged && out.metrics.cost.is_finite());
 //! ```
 
+// Validation is written as `!(x > bound)` on purpose: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Small fixed-size state vectors are updated index by index across several arrays.
+#![allow(clippy::needless_range_loop)]
+
 pub mod batch;
 pub mod closed_loop;
 pub mod design;

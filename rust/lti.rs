@@ -114,9 +114,7 @@ impl Siso {
         for i in 0..m {
             last -= self.den[i] * state[i];
         }
-        for i in 0..m - 1 {
-            deriv[i] = state[i + 1];
-        }
+        deriv[..m - 1].copy_from_slice(&state[1..m]);
         deriv[m - 1] = last;
     }
 

@@ -272,7 +272,10 @@ fn validate_schedule(s: &ScheduleSpec) -> Result<()> {
     Ok(())
 }
 
-fn build_plant(p: &PlantSpec) -> Result<(Plant, DMatrix<f64>, DVector<f64>, DVector<f64>)> {
+/// The validated plant with its `A`, `b`, `c` as dense matrices for the design step.
+type DesignedPlant = (Plant, DMatrix<f64>, DVector<f64>, DVector<f64>);
+
+fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
     let n = p.b.len();
     if n == 0 || n > MAX_N {
         return Err(CoreError::OutOfRange {
@@ -371,8 +374,7 @@ impl Model {
             return Err(CoreError::OutOfRange {
                 field: "l1.omega_bounds".into(),
                 value: wl,
-                allowed: "0 < lower < upper (the filter gain omega*k must stay positive)"
-                    .into(),
+                allowed: "0 < lower < upper (the filter gain omega*k must stay positive)".into(),
             });
         }
         if !(wu > wl) {

@@ -156,7 +156,9 @@ mod tests {
     #[test]
     fn validation() {
         assert!(Nonlinearity::Linear(vec![1.0]).validate(2).is_err());
-        assert!(Nonlinearity::Linear(vec![1.0, f64::NAN]).validate(2).is_err());
+        assert!(Nonlinearity::Linear(vec![1.0, f64::NAN])
+            .validate(2)
+            .is_err());
         assert!(Nonlinearity::Paper1.validate(1).is_err());
         assert!(Drive::Linear(vec![1.0, 2.0, 3.0]).validate(2).is_err());
     }

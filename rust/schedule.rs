@@ -10,7 +10,7 @@ pub enum GainSchedule {
     /// The model's fixed gain `schedule.k_fixed` throughout.
     Fixed,
     /// A two-input fuzzy system on `(e_n, ė_n)` whose output is the gain itself.
-    Fuzzy(FuzzySystem),
+    Fuzzy(Box<FuzzySystem>),
 }
 
 /// What one schedule update decided.

@@ -5,7 +5,8 @@
 //! * [`rules`]: [`Rule`]s and rule tables.
 //! * [`engine`]: the [`FuzzySystem`] (validated at construction) and its reusable
 //!   [`Workspace`].
-//! * [`defuzzify`]: implication, aggregation and the exact (closed-form) defuzzifiers.
+//! * `defuzzify` (internal): implication, aggregation and the exact (closed-form)
+//!   defuzzifiers; the operator enums live here in the module root.
 //! * [`paper`]: the paper's two-input controller, parametrised by a 9-vector.
 //!
 //! Evaluation, for inputs `x` (each clamped to its universe):
@@ -19,7 +20,7 @@
 //! The operator choices below are plain `Copy` enums; `Default` gives classic Mamdani
 //! (min, min, max, centroid).
 
-pub mod defuzzify;
+mod defuzzify;
 pub mod engine;
 pub mod mf;
 pub mod paper;

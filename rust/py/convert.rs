@@ -73,7 +73,11 @@ impl<'py> Section<'py> {
             .map_err(|_| CoreError::shape(&field, "a 2-D array of numbers", "something else"))?;
         let width = rows.first().map_or(0, Vec::len);
         if rows.iter().any(|r| r.len() != width) {
-            return Err(CoreError::shape(&field, "rows of equal length", "ragged rows"));
+            return Err(CoreError::shape(
+                &field,
+                "rows of equal length",
+                "ragged rows",
+            ));
         }
         if rows.len() != width {
             return Err(CoreError::shape(

@@ -135,7 +135,9 @@ impl PyFuzzySystem {
                 resolution,
             )
         };
-        build().into_py_result().map(|inner| PyFuzzySystem { inner })
+        build()
+            .into_py_result()
+            .map(|inner| PyFuzzySystem { inner })
     }
 
     /// The paper's controller with the 9 output-MF parameters `params` (SPEC §4).

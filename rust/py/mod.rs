@@ -20,7 +20,9 @@ use pyo3::types::PyDict;
 use crate::batch;
 use crate::design;
 use crate::error::CoreError;
-use crate::fuzzy::{paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS};
+use crate::fuzzy::{
+    paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
+};
 use crate::model::Model;
 use crate::schedule::GainSchedule;
 use crate::simulate::simulate as core_simulate;
@@ -142,7 +144,7 @@ fn run_interruptible<T: Send>(
 fn schedule_of(system: Option<PyRef<'_, PyFuzzySystem>>) -> GainSchedule {
     match system {
         None => GainSchedule::Fixed,
-        Some(s) => GainSchedule::Fuzzy(s.inner.clone()),
+        Some(s) => GainSchedule::Fuzzy(Box::new(s.inner.clone())),
     }
 }
 
@@ -267,6 +269,22 @@ fn py_paper_output_mfs(params: Vec<f64>) -> PyResult<Vec<[f64; 3]>> {
     Ok(paper_output_mfs(&p).to_vec())
 }
 
+/// The Pomet–Praly projection `Proj(p, y)` for the set `[lower, upper]` with tolerance
+/// `eps` (exposed for property tests and for users checking their own sets).
+#[pyfunction]
+fn project(lower: f64, upper: f64, eps: f64, p: f64, y: f64) -> PyResult<f64> {
+    for (name, v) in [("lower", lower), ("upper", upper), ("eps", eps)] {
+        crate::error::check_finite(name, v).into_py_result()?;
+    }
+    if !(upper > lower) || !(eps > 0.0) {
+        return Err(to_pyerr(CoreError::invalid(
+            "project",
+            "needs lower < upper and eps > 0",
+        )));
+    }
+    Ok(crate::projection::ProjectionSet::new(lower, upper, eps).project(p, y))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyModel>()?;
@@ -274,6 +292,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(cost_batch, m)?)?;
     m.add_function(wrap_pyfunction!(cost, m)?)?;
+    m.add_function(wrap_pyfunction!(project, m)?)?;
     let f = wrap_pyfunction!(py_paper_output_mfs, m)?;
     m.add("paper_output_mfs", f)?;
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;

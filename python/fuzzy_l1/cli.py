@@ -1,0 +1,174 @@
+"""The ``fuzzy-l1`` command line (also ``python -m fuzzy_l1``).
+
+Examples::
+
+    fuzzy-l1 show --case 1
+    fuzzy-l1 simulate --case 1                     # fixed gain, prints the metrics
+    fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
+    fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
+    fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .errors import FuzzyL1Error
+
+__all__ = ["main", "build_parser"]
+
+
+def _add_case(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
+    p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
+    p.add_argument("--dt", type=float, default=None, help="integration step in s")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fuzzy-l1",
+        description="Simulate and tune fuzzy-gain L1 adaptive controllers.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=__doc__.split("Examples::", 1)[1],
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    show = sub.add_parser("show", help="print the designed controller (km, Am, P, kg, poles)")
+    _add_case(show)
+
+    sim = sub.add_parser("simulate", help="simulate a paper case and print its metrics")
+    _add_case(sim)
+    sim.add_argument(
+        "--gain",
+        default="fixed",
+        help="'fixed' (k = 20), 'fuzzy' (hand-picked output MFs), or a result.json "
+        "from 'fuzzy-l1 optimize'",
+    )
+    sim.add_argument("--json", action="store_true", help="print the metrics as JSON")
+
+    opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
+    _add_case(opt)
+    opt.add_argument("--particles", type=int, default=150)
+    opt.add_argument("--iters", type=int, default=100)
+    opt.add_argument("--seed", type=int, default=0)
+    opt.add_argument("--workers", type=int, default=None, help="threads for the fitness")
+    opt.add_argument("--checkpoint", type=Path, default=None)
+    opt.add_argument("--resume", action="store_true")
+    opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
+    opt.add_argument("--scheduler", default=None, help="dask scheduler address")
+    opt.add_argument("--no-progress", action="store_true")
+    return parser
+
+
+def _scenario(args):
+    from .presets import paper_scenario
+
+    sc = paper_scenario(args.case)
+    changes = {}
+    if args.t_end is not None:
+        changes["t_end"] = args.t_end
+    if args.dt is not None:
+        changes["dt"] = args.dt
+    return dataclasses.replace(sc, **changes) if changes else sc
+
+
+def _gain(spec: str):
+    from .presets import PAPER_REFERENCE_PARAMS
+
+    if spec == "fixed":
+        return None
+    if spec == "fuzzy":
+        return np.asarray(PAPER_REFERENCE_PARAMS)
+    data = json.loads(Path(spec).read_text())
+    return np.asarray(data["x"], dtype=float)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def _cmd_show(args) -> int:
+    sc = _scenario(args)
+    d = sc.describe()
+    np.set_printoptions(precision=6, suppress=False)
+    print(f"scenario: {sc.name}  (t_end = {sc.t_end} s, dt = {sc.dt} s)")
+    for key in ("km", "Am", "P"):
+        print(f"{key} =\n{d[key]}")
+    print(f"kg = {d['kg']:.9g}")
+    print("poles of Am = " + ", ".join(f"{p.real:.6g}{p.imag:+.6g}j" for p in d["poles"]))
+    return 0
+
+
+def _cmd_simulate(args) -> int:
+    from .simulation import simulate
+
+    sc = _scenario(args)
+    res = simulate(sc, _gain(args.gain))
+    report = {
+        "scenario": sc.name,
+        "gain": res.label,
+        "cost": res.cost,
+        "diverged": res.diverged,
+        "t_diverged": res.t_diverged,
+        **res.metrics,
+    }
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        width = max(len(k) for k in report)
+        for k, v in report.items():
+            print(f"{k:<{width}}  {_fmt(v)}")
+    return 0
+
+
+def _cmd_optimize(args) -> int:
+    from .optimize import optimize
+    from .simulation import simulate
+
+    sc = _scenario(args)
+    executor = None
+    if args.scheduler:
+        from dask.distributed import Client
+
+        executor = Client(args.scheduler)
+    res = optimize(
+        sc,
+        n_particles=args.particles,
+        iters=args.iters,
+        rng=args.seed,
+        workers=args.workers,
+        executor=executor,
+        checkpoint=args.checkpoint,
+        resume=args.resume,
+        progress=not args.no_progress,
+    )
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / "result.json"
+    res.to_json(path)
+    fixed = simulate(sc)
+    print(res)
+    print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
+    print(f"wrote {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the process exit status."""
+    args = build_parser().parse_args(argv)
+    handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
+    try:
+        return handlers[args.command](args)
+    except FuzzyL1Error as exc:
+        print(f"fuzzy-l1: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fuzzy-l1: interrupted", file=sys.stderr)
+        return 130
