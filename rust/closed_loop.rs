@@ -2,7 +2,13 @@
 //! block, predictor, adaptive laws and control-law filter.
 //!
 //! State vector (only the parts a model has are present):
-//! `[x (n) | ua (lag: 1) | ζ (unmodeled order) | x̂ (n) | ω̂ θ̂ σ̂ | ξ (filter order)]`.
+//! `[x (n) | ζ (unmodeled order) | ua (lag: 1) | x̂ (n) | ω̂ θ̂ σ̂ | ξ (filter order)]`.
+//!
+//! The first block (`x`, `ζ`, up to `slow_end`) is the *slow* plant; the rest is the
+//! *fast* controller side, whose adaptation loop carries the stiff mode. The two halves
+//! meet in two signals only: the plant state `x` (read by the controller) and the
+//! coupling signal `c` (read by the plant): `ua` for a lag channel, `u_ad` otherwise.
+//! [`ClosedLoop::eval`] is the two halves evaluated on one state.
 
 use crate::integrate::System;
 use crate::l1::adaptive_laws;
@@ -20,10 +26,12 @@ pub type State = [f64; MAX_STATE];
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
     pub n: usize,
-    /// Offset of the input-lag state `ua`, if the channel is a lag.
-    pub ua: Option<usize>,
     pub zeta: usize,
     pub zeta_len: usize,
+    /// End of the slow block (`x`, `ζ`); the fast block is `slow_end..dim`.
+    pub slow_end: usize,
+    /// Offset of the input-lag state `ua`, if the channel is a lag.
+    pub ua: Option<usize>,
     pub x_hat: usize,
     /// Offset of ω̂; θ̂ and σ̂ follow.
     pub est: usize,
@@ -36,21 +44,21 @@ impl Layout {
     /// The layout for `model`.
     pub fn of(model: &Model) -> Self {
         let n = model.plant.n;
-        let mut next = n;
-        let ua = match model.plant.channel {
-            InputChannel::Lag { .. } => {
-                next += 1;
-                Some(n)
-            }
-            _ => None,
-        };
-        let zeta = next;
+        let zeta = n;
         let zeta_len = model
             .plant
             .unmodeled
             .as_ref()
             .map_or(0, |u| u.block.order());
-        next += zeta_len;
+        let slow_end = zeta + zeta_len;
+        let mut next = slow_end;
+        let ua = match model.plant.channel {
+            InputChannel::Lag { .. } => {
+                next += 1;
+                Some(slow_end)
+            }
+            _ => None,
+        };
         let x_hat = next;
         next += n;
         let est = next;
@@ -60,9 +68,10 @@ impl Layout {
         next += xi_len;
         Layout {
             n,
-            ua,
             zeta,
             zeta_len,
+            slow_end,
+            ua,
             x_hat,
             est,
             xi,
@@ -125,33 +134,34 @@ impl<'a> ClosedLoop<'a> {
             .total_input(self.u_ad(s), &s[..self.layout.n])
     }
 
-    /// Writes the derivative of the whole loop into `ds` and returns the signals used.
+    /// The coupling signal the plant reads from the controller side: `ua` for a lag
+    /// channel, `u_ad` otherwise.
     #[inline]
-    pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) -> Signals {
-        let m = self.model;
-        let plant = &m.plant;
-        let ctrl = &m.l1;
+    pub fn coupling(&self, s: &[f64]) -> f64 {
+        match self.layout.ua {
+            Some(i) => s[i],
+            None => self.u_ad(s),
+        }
+    }
+
+    /// Writes the slow derivative (`ẋ`, `ζ̇`) into `ds[..slow_end]`, with the coupling
+    /// signal `c` (see [`ClosedLoop::coupling`]) supplied from outside.
+    #[inline]
+    pub fn slow_rhs(&self, t: f64, s: &[f64], c: f64, ds: &mut [f64]) {
+        let plant = &self.model.plant;
         let l = &self.layout;
         let n = l.n;
         let x = &s[..n];
-
-        let u_ad = self.u_ad(s);
-        let u = u_ad - dot(&plant.km[..n], x);
         let w_in = match plant.channel {
-            InputChannel::Identity => u,
-            InputChannel::Gain(g) => g * u,
-            InputChannel::Lag { omega_a } => {
-                let ua_idx = l.ua.unwrap_or(n);
-                ds[ua_idx] = omega_a * (u - s[ua_idx]);
-                s[ua_idx]
-            }
+            InputChannel::Lag { .. } => c,
+            InputChannel::Identity => c - dot(&plant.km[..n], x),
+            InputChannel::Gain(g) => g * (c - dot(&plant.km[..n], x)),
         };
         let z = match &plant.unmodeled {
             Some(um) => {
                 let v = um.drive.eval(x, t);
-                let zeta = &s[l.zeta..l.zeta + l.zeta_len];
-                um.block
-                    .derivative(zeta, v, &mut ds[l.zeta..l.zeta + l.zeta_len]);
+                let zeta = &s[l.zeta..l.slow_end];
+                um.block.derivative(zeta, v, &mut ds[l.zeta..l.slow_end]);
                 um.block.output(zeta, v)
             }
             None => 0.0,
@@ -160,7 +170,23 @@ impl<'a> ClosedLoop<'a> {
         for i in 0..n {
             ds[i] = dot(&plant.a[i][..n], x) + plant.b[i] * drive;
         }
+    }
 
+    /// Writes the fast derivative (input lag, predictor, adaptive laws, filter) into
+    /// `ds[slow_end..dim]`, reading the plant state from `x` (length n) rather than `s`.
+    #[inline]
+    pub fn fast_rhs(&self, t: f64, s: &[f64], x: &[f64], ds: &mut [f64]) -> Signals {
+        let m = self.model;
+        let plant = &m.plant;
+        let ctrl = &m.l1;
+        let l = &self.layout;
+        let n = l.n;
+
+        let u_ad = self.u_ad(s);
+        let u = u_ad - dot(&plant.km[..n], x);
+        if let (Some(i), InputChannel::Lag { omega_a }) = (l.ua, plant.channel) {
+            ds[i] = omega_a * (u - s[i]);
+        }
         let x_hat = &s[l.x_hat..l.x_hat + n];
         let mut x_inf = 0.0f64;
         let mut xt_pb = 0.0;
@@ -183,6 +209,13 @@ impl<'a> ClosedLoop<'a> {
             &mut ds[l.xi..l.xi + l.xi_len],
         );
         Signals { u_ad, u, r, dr }
+    }
+
+    /// Writes the derivative of the whole loop into `ds` and returns the signals used.
+    #[inline]
+    pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) -> Signals {
+        self.slow_rhs(t, s, self.coupling(s), ds);
+        self.fast_rhs(t, s, &s[..self.layout.n], ds)
     }
 
     /// Clamps the three estimates into their sets; returns how many moved.

@@ -27,6 +27,7 @@ pub mod integrate;
 pub mod l1;
 pub mod lti;
 pub mod model;
+pub mod multirate;
 pub mod nonlinearity;
 pub mod plant;
 pub mod projection;

@@ -9,6 +9,7 @@ use crate::design::{self, Pole};
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
 use crate::l1::L1Controller;
 use crate::lti::Siso;
+use crate::multirate::MultirateSettings;
 use crate::nonlinearity::{Drive, Nonlinearity};
 use crate::plant::{InputChannel, Plant, Unmodeled, MAX_N};
 use crate::projection::ProjectionSet;
@@ -71,6 +72,15 @@ pub struct ScheduleSpec {
     pub gain_period: f64,
 }
 
+/// The integration scheme.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegratorSpec {
+    /// Classical RK4 with the fixed step `dt` (the reference).
+    Rk4,
+    /// The multirate scheme of [`crate::multirate`]; `dt` is not used.
+    Multirate(MultirateSettings),
+}
+
 /// Everything that defines one experiment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelSpec {
@@ -80,8 +90,10 @@ pub struct ModelSpec {
     pub reference: Reference,
     /// Horizon in s.
     pub t_end: f64,
-    /// Integration step in s.
+    /// Integration step of RK4 in s.
     pub dt: f64,
+    /// How the loop is integrated.
+    pub integrator: IntegratorSpec,
     /// Sampling period of the objective and the recorded trajectory, in s.
     pub sample_dt: f64,
     /// Objective weights `J = Σ γ₁ e² + γ₂ u²`.
@@ -145,6 +157,7 @@ impl ModelSpec {
             reference: Reference::paper(),
             t_end: 8.0,
             dt: if case == 3 { 2e-6 } else { 1e-5 },
+            integrator: IntegratorSpec::Rk4,
             sample_dt: 0.01,
             gamma1: 1.0,
             gamma2: 1e-3,
@@ -152,14 +165,22 @@ impl ModelSpec {
     }
 }
 
-/// Step counts derived from the timing of a spec.
+/// The time grid of a run, in integer ticks so that no time is ever accumulated.
+///
+/// A tick is `dt` for RK4 and the start-up macro step for the multirate scheme; every
+/// sample, gain update and step boundary falls on a tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timing {
-    pub dt: f64,
+    /// Tick length in s.
+    pub tick: f64,
     pub t_end: f64,
-    pub n_steps: u64,
-    pub steps_per_sample: u64,
-    pub steps_per_gain: u64,
+    pub n_ticks: u64,
+    pub ticks_per_sample: u64,
+    pub ticks_per_gain: u64,
+    /// Ticks per macro step after start-up (1 for RK4).
+    pub ticks_per_step: u64,
+    /// Ticks of the careful start-up phase (0 for RK4).
+    pub startup_ticks: u64,
 }
 
 /// A validated, designed model: immutable, `Send + Sync`, shared by all threads of a batch.
@@ -170,6 +191,7 @@ pub struct Model {
     pub schedule: ScheduleSpec,
     pub reference: Reference,
     pub timing: Timing,
+    pub integrator: IntegratorSpec,
     pub sample_dt: f64,
     pub gamma1: f64,
     pub gamma2: f64,
@@ -233,15 +255,79 @@ fn to_fixed_vector(v: &DVector<f64>) -> [f64; MAX_N] {
     out
 }
 
-fn validate_timing(spec: &ModelSpec) -> Result<Timing> {
-    check_positive("dt", spec.dt)?;
+fn validate_multirate(m: &MultirateSettings) -> Result<()> {
+    check_positive("integrator.macro_step", m.macro_step)?;
+    check_positive("integrator.startup_step", m.startup_step)?;
+    for (field, v) in [
+        ("integrator.ratio", m.ratio),
+        ("integrator.startup_ratio", m.startup_ratio),
+    ] {
+        check_positive(field, v)?;
+        if v > 2.8 {
+            return Err(CoreError::OutOfRange {
+                field: field.into(),
+                value: v,
+                allowed: "(0, 2.8] (RK4 is unstable beyond on the imaginary axis)".into(),
+            });
+        }
+    }
+    for (field, v) in [
+        ("integrator.correctors", m.correctors),
+        ("integrator.startup_correctors", m.startup_correctors),
+    ] {
+        if !(1..=8).contains(&v) {
+            return Err(CoreError::OutOfRange {
+                field: field.into(),
+                value: v as f64,
+                allowed: "1 to 8".into(),
+            });
+        }
+    }
+    if let Some(ts) = m.startup_time {
+        check_finite("integrator.startup_time", ts)?;
+        if ts < 0.0 {
+            return Err(CoreError::OutOfRange {
+                field: "integrator.startup_time".into(),
+                value: ts,
+                allowed: ">= 0".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
     check_positive("t_end", spec.t_end)?;
     check_positive("sample_dt", spec.sample_dt)?;
     check_positive("schedule.gain_period", spec.schedule.gain_period)?;
-    let n_steps = ratio("t_end", spec.t_end, spec.dt)?;
-    let steps_per_sample = ratio("sample_dt", spec.sample_dt, spec.dt)?;
-    let steps_per_gain = ratio("schedule.gain_period", spec.schedule.gain_period, spec.dt)?;
-    if n_steps / steps_per_sample + 1 > MAX_SAMPLES {
+    let (tick, tick_field, ticks_per_step, startup_time) = match &spec.integrator {
+        IntegratorSpec::Rk4 => {
+            check_positive("dt", spec.dt)?;
+            (spec.dt, "dt", 1, 0.0)
+        }
+        IntegratorSpec::Multirate(m) => {
+            validate_multirate(m)?;
+            let per = ratio("integrator.macro_step", m.macro_step, m.startup_step)?;
+            let ts = m.startup_time.unwrap_or(10.0 / slowest_pole);
+            (m.startup_step, "integrator.startup_step", per, ts)
+        }
+    };
+    let multiple = |field: &str, period: f64| {
+        ratio(field, period, tick).map_err(|_| {
+            CoreError::invalid(
+                field,
+                format!(
+                    "{period} s must be a positive integer multiple of {tick_field} = {tick} s"
+                ),
+            )
+        })
+    };
+    let n_ticks = multiple("t_end", spec.t_end)?;
+    let ticks_per_sample = multiple("sample_dt", spec.sample_dt)?;
+    let ticks_per_gain = multiple("schedule.gain_period", spec.schedule.gain_period)?;
+    let startup_ticks =
+        ((startup_time / tick).ceil() as u64).div_ceil(ticks_per_step) * ticks_per_step;
+    if n_ticks / ticks_per_sample + 1 > MAX_SAMPLES {
         return Err(CoreError::OutOfRange {
             field: "sample_dt".into(),
             value: spec.sample_dt,
@@ -249,11 +335,13 @@ fn validate_timing(spec: &ModelSpec) -> Result<Timing> {
         });
     }
     Ok(Timing {
-        dt: spec.dt,
+        tick,
         t_end: spec.t_end,
-        n_steps,
-        steps_per_sample,
-        steps_per_gain,
+        n_ticks,
+        ticks_per_sample,
+        ticks_per_gain,
+        ticks_per_step,
+        startup_ticks,
     })
 }
 
@@ -343,7 +431,6 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
 impl Model {
     /// Validates `spec` and designs the controller (km, Am, P, kg).
     pub fn new(spec: &ModelSpec) -> Result<Self> {
-        let timing = validate_timing(spec)?;
         validate_schedule(&spec.schedule)?;
         spec.reference.validate()?;
         for (field, v) in [("gamma1", spec.gamma1), ("gamma2", spec.gamma2)] {
@@ -361,6 +448,11 @@ impl Model {
         let km = DVector::from_column_slice(&plant.km[..n]);
         let am = &a - &b * km.transpose();
         design::check_hurwitz("plant", &am)?;
+        let slowest = design::eigenvalues(&am)
+            .iter()
+            .map(|p| -p.re)
+            .fold(f64::INFINITY, f64::min);
+        let timing = validate_timing(spec, slowest)?;
 
         let l1 = &spec.l1;
         check_positive("l1.gamma", l1.gamma)?;
@@ -418,6 +510,7 @@ impl Model {
             schedule: spec.schedule.clone(),
             reference: spec.reference.clone(),
             timing,
+            integrator: spec.integrator,
             sample_dt: spec.sample_dt,
             gamma1: spec.gamma1,
             gamma2: spec.gamma2,
@@ -427,7 +520,7 @@ impl Model {
 
     /// Number of recorded samples over the horizon (including `t = 0`).
     pub fn n_samples(&self) -> usize {
-        (self.timing.n_steps / self.timing.steps_per_sample + 1) as usize
+        (self.timing.n_ticks / self.timing.ticks_per_sample + 1) as usize
     }
 }
 

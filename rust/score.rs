@@ -37,8 +37,10 @@ pub struct Metrics {
     pub gain_updates: u64,
     /// Number of samples taken.
     pub n_samples: u64,
-    /// Integration steps taken.
+    /// Integration steps taken (macro steps for the multirate scheme).
     pub steps: u64,
+    /// Controller sub-steps of the multirate scheme (0 for RK4).
+    pub substeps: u64,
 }
 
 /// Online accumulator of [`Metrics`].
@@ -107,6 +109,7 @@ impl Scorer {
         no_rule: u64,
         updates: u64,
         steps: u64,
+        substeps: u64,
     ) -> Metrics {
         let ns = self.m.n_samples.max(1) as f64;
         self.m.cost = penalty.unwrap_or(self.j);
@@ -122,6 +125,7 @@ impl Scorer {
         self.m.no_rule_count = no_rule;
         self.m.gain_updates = updates;
         self.m.steps = steps;
+        self.m.substeps = substeps;
         self.m
     }
 }
@@ -135,7 +139,7 @@ mod tests {
         let mut s = Scorer::new(1.0, 1e-3, 0.01);
         s.sample(1.0, 10.0, 20.0);
         s.sample(-0.5, -20.0, 5.0);
-        let m = s.finish(None, 0, 0, 0, 0);
+        let m = s.finish(None, 0, 0, 0, 0, 0);
         assert!((m.cost - (1.0 + 0.1 + 0.25 + 0.4)).abs() < 1e-15);
         assert!((m.ise - 1.25 * 0.01).abs() < 1e-15);
         assert!((m.iae - 1.5 * 0.01).abs() < 1e-15);

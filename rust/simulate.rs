@@ -6,8 +6,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
 use crate::error::{CoreError, Result};
 use crate::integrate::Rk4;
-use crate::model::Model;
+use crate::model::{IntegratorSpec, Model};
+use crate::multirate::{MacroStep, Multirate, MultirateSettings};
 use crate::plant::dot;
+use crate::reference::Reference;
 use crate::schedule::{GainSchedule, Scheduler};
 use crate::score::{divergence_penalty, Metrics, Scorer};
 
@@ -16,8 +18,8 @@ pub const STATE_LIMIT: f64 = 1e6;
 /// A run stops as diverged when `|u|` exceeds this.
 pub const CONTROL_LIMIT: f64 = 1e12;
 
-/// How often (in steps) a run looks at its cancel flag.
-const CANCEL_POLL: u64 = 4096;
+/// How often (in steps) a run looks at its cancel flag (≈ 1 ms of work either way).
+const CANCEL_POLL: u64 = 1024;
 
 /// Samples of one run, every `sample_dt` from `t = 0` (fewer if it diverged).
 /// Matrices are row-major with one row per sample.
@@ -73,11 +75,18 @@ pub struct SimOutcome {
     pub trajectory: Option<Trajectory>,
 }
 
-/// Simulates `model` under `gain` with the reference integrator (RK4 at `model.timing.dt`).
+/// The integrator of one run.
+enum Stepper {
+    Rk4(Box<Rk4<MAX_STATE>>),
+    Multirate(Box<Multirate>, MultirateSettings),
+}
+
+/// Simulates `model` under `gain` with the model's integrator (RK4 at `dt`, or the
+/// multirate scheme).
 ///
 /// With `record = false` nothing is stored and nothing is allocated after set-up; this is
 /// the path of the batch fitness. `cancel`, when set from another thread, stops the run
-/// within a few thousand steps with [`CoreError::Cancelled`].
+/// within about a millisecond with [`CoreError::Cancelled`].
 pub fn simulate(
     model: &Model,
     gain: &GainSchedule,
@@ -85,23 +94,28 @@ pub fn simulate(
     cancel: Option<&AtomicBool>,
 ) -> Result<SimOutcome> {
     let timing = model.timing;
-    let dt = timing.dt;
+    let tick = timing.tick;
     let n = model.plant.n;
     let mut sched = Scheduler::new(gain, &model.schedule);
     let mut cl = ClosedLoop::new(model, model.schedule.k_fixed);
     let mut s: State = cl.initial_state();
-    let mut rk = Rk4::<MAX_STATE>::default();
+    let mut stepper = match model.integrator {
+        IntegratorSpec::Rk4 => Stepper::Rk4(Box::default()),
+        IntegratorSpec::Multirate(m) => Stepper::Multirate(Box::new(Multirate::new(&cl)), m),
+    };
+    let careful_windows = careful_windows(model);
     let mut scratch: State = [0.0; MAX_STATE];
     let mut scorer = Scorer::new(model.gamma1, model.gamma2, model.sample_dt);
     let mut traj = record.then(|| Trajectory::with_capacity(model.n_samples(), n));
     let (mut clamps, mut no_rule, mut updates) = (0u64, 0u64, 0u64);
     let mut t_div = None;
-    let mut steps = 0u64;
+    let (mut steps, mut substeps) = (0u64, 0u64);
+    let fuzzy = !sched.is_fixed();
 
     let mut i = 0u64;
     loop {
-        let t = i as f64 * dt;
-        if !sched.is_fixed() && i % timing.steps_per_gain == 0 && i < timing.n_steps {
+        let t = i as f64 * tick;
+        if fuzzy && i % timing.ticks_per_gain == 0 && i < timing.n_ticks {
             // ė = ṙ − c ẋ from the model itself, at the update instant.
             let sig = cl.eval(t, &s, &mut scratch);
             let e = sig.r - model.plant.output(&s[..n]);
@@ -111,7 +125,7 @@ pub fn simulate(
             no_rule += d.no_rule as u64;
             updates += 1;
         }
-        if i % timing.steps_per_sample == 0 {
+        if i % timing.ticks_per_sample == 0 {
             let (r, _) = model.reference.eval(t);
             let y = model.plant.output(&s[..n]);
             let u_ad = cl.u_ad(&s);
@@ -133,23 +147,57 @@ pub fn simulate(
                 tr.sigma_hat.push(s[l.est + 2]);
             }
         }
-        if i == timing.n_steps {
+        if i == timing.n_ticks {
             break;
         }
-        rk.step(&cl, t, dt, &mut s);
+        let careful = careful_windows.iter().any(|&(a, b)| i >= a && i < b);
+        let mut span = if careful { 1 } else { timing.ticks_per_step };
+        // Never step across a sample, a gain update or the end of the horizon.
+        span = span
+            .min(timing.ticks_per_sample - i % timing.ticks_per_sample)
+            .min(timing.n_ticks - i);
+        if fuzzy {
+            span = span.min(timing.ticks_per_gain - i % timing.ticks_per_gain);
+        }
+        let peak_u = match &mut stepper {
+            Stepper::Rk4(rk) => {
+                rk.step(&cl, t, tick, &mut s);
+                cl.total_input(&s).abs()
+            }
+            Stepper::Multirate(mr, set) => {
+                if careful_windows.iter().any(|&(a, _)| a == i) {
+                    mr.reset();
+                }
+                let step = if careful {
+                    MacroStep {
+                        h: tick,
+                        ratio: set.startup_ratio,
+                        correctors: set.startup_correctors,
+                    }
+                } else {
+                    MacroStep {
+                        h: span as f64 * tick,
+                        ratio: set.ratio,
+                        correctors: set.correctors,
+                    }
+                };
+                let out = mr.step(&cl, t, step, &mut s);
+                substeps += out.substeps;
+                out.peak_u.max(cl.total_input(&s).abs())
+            }
+        };
         clamps += cl.clamp_estimates(&mut s) as u64;
         steps += 1;
-        i += 1;
+        i += span;
 
-        let u = cl.total_input(&s);
         let x_inf = s[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let all_finite = s[..cl.layout.dim].iter().sum::<f64>().is_finite();
-        if !all_finite || !(x_inf <= STATE_LIMIT) || !(u.abs() <= CONTROL_LIMIT) {
-            t_div = Some(i as f64 * dt);
+        if !all_finite || !(x_inf <= STATE_LIMIT) || !(peak_u <= CONTROL_LIMIT) {
+            t_div = Some(i as f64 * tick);
             break;
         }
-        scorer.step_peak(u.abs());
-        if i % CANCEL_POLL == 0 {
+        scorer.step_peak(peak_u);
+        if steps % CANCEL_POLL == 0 {
             if let Some(c) = cancel {
                 if c.load(Ordering::Relaxed) {
                     return Err(CoreError::Cancelled);
@@ -160,9 +208,27 @@ pub fn simulate(
 
     let penalty = t_div.map(|td| divergence_penalty(td, timing.t_end));
     Ok(SimOutcome {
-        metrics: scorer.finish(penalty, clamps, no_rule, updates, steps),
+        metrics: scorer.finish(penalty, clamps, no_rule, updates, steps, substeps),
         diverged: t_div.is_some(),
         t_diverged: t_div,
         trajectory: traj,
     })
+}
+
+/// Tick ranges integrated carefully by the multirate scheme: the start-up transient and
+/// the same span after each jump of the reference.
+fn careful_windows(model: &Model) -> Vec<(u64, u64)> {
+    let t = model.timing;
+    if t.startup_ticks == 0 {
+        return Vec::new();
+    }
+    let mut w = vec![(0, t.startup_ticks)];
+    if let Reference::Step { start, .. } = model.reference {
+        if start > 0.0 {
+            // Land the careful phase on a macro-step boundary at or before the jump.
+            let a = ((start / t.tick).floor() as u64) / t.ticks_per_step * t.ticks_per_step;
+            w.push((a, a + t.startup_ticks + t.ticks_per_step));
+        }
+    }
+    w
 }

@@ -132,7 +132,7 @@ class Loop:
         self.case = case
         self.d = design(paper_poles(case))
         self.n_zeta = 0 if case == 1 else 2
-        self.n = 10 + self.n_zeta
+        self.n = 9 + self.n_zeta
         self.k = K_FIXED
         # Index of the first L1 state.
         self.i_xh = 3 + self.n_zeta
@@ -282,3 +282,129 @@ def run_scheduled(
     out["k"] = np.array(gains)
     out["nfev"] = nfev
     return out
+
+
+STATE_LIMIT = 1e6  # SPEC §5 divergence thresholds
+CONTROL_LIMIT = 1e12
+
+
+def divergence_time(case: int, t_max: float, k: float = K_FIXED, **solver) -> float | None:
+    """First time |x|∞ reaches 1e6 or |u| reaches 1e12 under a fixed gain (None if never)."""
+    opts = {**_SOLVER_DEFAULTS, **solver}
+    loop = Loop(case)
+    loop.k = k
+    j = loop.i_xh
+    km = loop.d.km
+
+    def event(t, s):
+        u = s[j + 5] - km[0] * s[0] - km[1] * s[1]
+        return min(STATE_LIMIT - max(abs(s[0]), abs(s[1])), CONTROL_LIMIT - abs(u))
+
+    event.terminal = True
+    sol = solve_ivp(loop.rhs, (0.0, t_max), loop.x0(), events=event, **opts)
+    if sol.status < 0:
+        raise RuntimeError(sol.message)
+    hits = sol.t_events[0]
+    return float(hits[0]) if len(hits) else None
+
+
+# ---------------------------------------------------------------------------------------------
+# Independent Mamdani FLC (SPEC §3, §4): exact centroid of the piecewise-linear aggregate
+# ---------------------------------------------------------------------------------------------
+LABELS = ("Z", "VS", "S", "L", "VL")
+INPUT_MFS = {
+    "Z": (0.0, 0.0, 0.08),
+    "VS": (0.0, 0.08, 0.25),
+    "S": (0.08, 0.25, 0.5),
+    "L": (0.25, 0.5, 1.0),
+    "VL": (0.5, 1.0, 1.0),
+}
+# RULES[de_label][e_label] -> output label (paper Table 1).
+_COLS = ("VL", "L", "S", "VS", "Z")
+_TABLE = {
+    "VL": ("VL", "VL", "VL", "VL", "L"),
+    "L": ("VL", "VL", "VL", "L", "S"),
+    "S": ("VL", "VL", "L", "S", "VS"),
+    "VS": ("VL", "L", "S", "VS", "VS"),
+    "Z": ("L", "S", "VS", "VS", "Z"),
+}
+RULES = {de: dict(zip(_COLS, row, strict=True)) for de, row in _TABLE.items()}
+OUTPUT_UNIVERSE = (0.0, 12.0)
+
+
+def trimf(x: float, l: float, c: float, h: float) -> float:
+    """MATLAB trimf; a side with l = c (or c = h) is vertical."""
+    if x < l or x > h:
+        return 0.0
+    if x == c:
+        return 1.0
+    if x < c:
+        return (x - l) / (c - l)
+    return (h - x) / (h - c)
+
+
+def output_mfs(params) -> dict[str, tuple[float, float, float]]:
+    """SPEC §4 mapping of the 9 free parameters to the 5 output triangles."""
+    vl_c, vl_l, l_l, l_c, l_h, s_l, s_c, vs_l, vs_c = (float(p) for p in params)
+    return {
+        "Z": (0.0, 0.0, s_l),
+        "VS": (vs_l, vs_c, l_l),
+        "S": (s_l, s_c, vl_l),
+        "L": (l_l, l_c, l_h),
+        "VL": (vl_l, vl_c, vl_c),
+    }
+
+
+def mamdani_gain(params, e_n: float, de_n: float) -> float | None:
+    """FLC output k_f for normalised inputs; None when no rule fires."""
+    mfs = output_mfs(params)
+    mu_e = {lab: trimf(e_n, *INPUT_MFS[lab]) for lab in LABELS}
+    mu_de = {lab: trimf(de_n, *INPUT_MFS[lab]) for lab in LABELS}
+    level = dict.fromkeys(LABELS, 0.0)
+    for de_lab, row in RULES.items():
+        for e_lab, out in row.items():
+            a = min(mu_e[e_lab], mu_de[de_lab])
+            level[out] = max(level[out], a)
+    active = {lab: a for lab, a in level.items() if a > 0.0}
+    if not active:
+        return None
+    lo, hi = OUTPUT_UNIVERSE
+
+    def mu(y: float) -> float:
+        return max(min(a, trimf(y, *mfs[lab])) for lab, a in active.items())
+
+    # Breakpoints: vertices, clip-level crossings of every side, pairwise side crossings.
+    sides = []  # (y0, y1, slope, intercept) of each sloped side
+    pts = {lo, hi}
+    for lab in active:
+        l, c, h = mfs[lab]
+        pts.update((l, c, h))
+        for y0, y1 in ((l, c), (c, h)):
+            if y1 > y0:
+                s = 1.0 / (y1 - y0) if (y0, y1) == (l, c) else -1.0 / (y1 - y0)
+                q = -s * y0 if s > 0 else -s * y1  # μ = s y + q, zero at the foot
+                sides.append((y0, y1, s, q))
+                for a in active.values():
+                    y = (a - q) / s
+                    if y0 <= y <= y1:
+                        pts.add(y)
+    for i, (a0, a1, s1, q1) in enumerate(sides):
+        for b0, b1, s2, q2 in sides[i + 1 :]:
+            if s1 != s2:
+                y = (q2 - q1) / (s1 - s2)
+                if max(a0, b0) <= y <= min(a1, b1):
+                    pts.add(y)
+    ys = sorted(p for p in pts if lo <= p <= hi)
+    area = moment = 0.0
+    for ya, yb in zip(ys[:-1], ys[1:], strict=True):
+        w = yb - ya
+        if w <= 0.0:
+            continue
+        # μ is linear on (ya, yb): sample inside (avoids vertical edges at the ends).
+        m1, m2 = mu(ya + w / 3.0), mu(ya + 2.0 * w / 3.0)
+        ma, mb = 2.0 * m1 - m2, 2.0 * m2 - m1
+        area += 0.5 * (ma + mb) * w
+        moment += w * (ma * (2.0 * ya + yb) + mb * (ya + 2.0 * yb)) / 6.0
+    if area <= 0.0:
+        return None
+    return moment / area

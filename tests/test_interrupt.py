@@ -30,9 +30,7 @@ print("finished", flush=True)
 @pytest.mark.skipif(os.name != "posix", reason="needs POSIX signals")
 @pytest.mark.parametrize("call", ["batch", "simulate"])
 def test_sigint_stops_core_call_quickly(call):
-    proc = subprocess.Popen(
-        [sys.executable, "-c", SCRIPT, call], stdout=subprocess.PIPE, text=True
-    )
+    proc = subprocess.Popen([sys.executable, "-c", SCRIPT, call], stdout=subprocess.PIPE, text=True)
     assert proc.stdout.readline().strip() == "ready"
     time.sleep(0.5)  # let the call get going inside the core
     sent = time.monotonic()

@@ -136,7 +136,12 @@ CASES = [
         E.ShapeError,
         "l1.omega_bounds",
     ),
-    ("gamma_negative", lambda: dataclasses.replace(BASE, l1=_l1(gamma=-1.0)), E.OutOfRangeError, "l1.gamma"),
+    (
+        "gamma_negative",
+        lambda: dataclasses.replace(BASE, l1=_l1(gamma=-1.0)),
+        E.OutOfRangeError,
+        "l1.gamma",
+    ),
     ("eps_zero", lambda: dataclasses.replace(BASE, l1=_l1(eps=0.0)), E.OutOfRangeError, "l1.eps"),
     (
         "theta_bound_nan",
@@ -168,7 +173,12 @@ CASES = [
         E.OutOfRangeError,
         "schedule.k_fixed",
     ),
-    ("ke_negative", lambda: dataclasses.replace(BASE, schedule=_sched(ke=-0.1)), E.OutOfRangeError, "schedule.ke"),
+    (
+        "ke_negative",
+        lambda: dataclasses.replace(BASE, schedule=_sched(ke=-0.1)),
+        E.OutOfRangeError,
+        "schedule.ke",
+    ),
     (
         "gamma2_negative",
         lambda: dataclasses.replace(BASE, gamma2=-1.0),
@@ -228,7 +238,9 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize(("build", "cls", "field"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+@pytest.mark.parametrize(
+    ("build", "cls", "field"), [c[1:] for c in CASES], ids=[c[0] for c in CASES]
+)
 def test_bad_scenario_raises_typed_error(build, cls, field):
     with pytest.raises(cls) as info:
         build()

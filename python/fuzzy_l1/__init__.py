@@ -35,6 +35,7 @@ from .results import OptimizeResult
 from .scenario import (
     GainScheduleSettings,
     InputChannel,
+    Integrator,
     L1Settings,
     Plant,
     Reference,
@@ -54,6 +55,7 @@ __all__ = [
     "FuzzyVariable",
     "GainScheduleSettings",
     "InputChannel",
+    "Integrator",
     "L1Settings",
     "NonFiniteError",
     "OptimizeResult",

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _core
 from .errors import OutOfRangeError
-from .scenario import Plant, Scenario, Unmodeled
+from .scenario import Integrator, Plant, Scenario, Unmodeled
 
 __all__ = [
     "PAPER_BOUNDS",
@@ -45,8 +45,11 @@ def paper_output_mfs(params) -> np.ndarray:
     return np.asarray(_core.paper_output_mfs(np.asarray(params, dtype=float)))
 
 
-def paper_scenario(case: int = 1, *, t_end: float = 8.0) -> Scenario:
+def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Scenario:
     """The paper's test case 1, 2 or 3 (SPEC §1) with horizon ``t_end`` (s).
+
+    ``integrator``: ``"rk4"`` (the reference, fixed step ``dt``), ``"multirate"`` (the
+    fast scheme with its default settings), or an :class:`Integrator`.
 
     Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.
     Case 2: time-varying ``f`` with unmodeled dynamics ``(s − 1)/(s² + 3s + 2)``.
@@ -62,9 +65,12 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0) -> Scenario:
         unmodeled=None if case == 1 else Unmodeled(),
         nonlinearity="paper1" if case == 1 else "paper2",
     )
+    if not isinstance(integrator, Integrator):
+        integrator = Integrator(kind=integrator)
     return Scenario(
         name=f"paper case {case}",
         plant=plant,
         t_end=t_end,
         dt=2e-6 if case == 3 else 1e-5,
+        integrator=integrator,
     )

@@ -23,6 +23,7 @@ __all__ = [
     "L1Settings",
     "GainScheduleSettings",
     "Reference",
+    "Integrator",
     "Scenario",
 ]
 
@@ -315,12 +316,59 @@ class Reference:
 
 
 @dataclass(frozen=True)
+class Integrator:
+    """How the loop is integrated.
+
+    ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
+    ``kind="multirate"``: the plant on RK4 macro steps of ``macro_step`` s, the fast
+    adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors`` passes;
+    during the first ``startup_time`` s (default ``10/|Re p|``) and after a reference step,
+    macro steps of ``startup_step`` s with ``startup_ratio`` and ``startup_correctors``.
+    Agrees with stiff-solver references to ~1e-7 in J on the paper cases at a fraction of
+    the cost (see docs/PERFORMANCE.md).
+    """
+
+    kind: Literal["rk4", "multirate"] = "rk4"
+    macro_step: float = 1e-3
+    ratio: float = 2.0
+    correctors: int = 1
+    startup_step: float = 1e-4
+    startup_ratio: float = 0.25
+    startup_correctors: int = 2
+    startup_time: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("rk4", "multirate"):
+            raise ConfigError(
+                f"integrator.kind: {self.kind!r} is not one of rk4, multirate",
+                field="integrator.kind",
+            )
+        _normalise_numbers(
+            self, "integrator.", ("macro_step", "ratio", "startup_step", "startup_ratio")
+        )
+        for name in ("correctors", "startup_correctors"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ConfigError(
+                    f"integrator.{name}: expected an integer, got {value!r}",
+                    field=f"integrator.{name}",
+                )
+            _set(self, name, int(value))
+        if self.startup_time is not None:
+            _set(self, "startup_time", _number(self.startup_time, "integrator.startup_time"))
+
+    def to_core(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A complete experiment: plant, controller, schedule, reference, horizon, objective.
 
     Times in s: ``t_end`` horizon, ``dt`` integration step, ``sample_dt`` sampling period
     of the objective ``J = Σ gamma1·e² + gamma2·u²`` and of recorded trajectories. Both
-    ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt``.
+    ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt`` (RK4)
+    or of ``integrator.startup_step`` (multirate).
     """
 
     name: str = "custom"
@@ -333,6 +381,7 @@ class Scenario:
     sample_dt: float = 0.01
     gamma1: float = 1.0
     gamma2: float = 1e-3
+    integrator: Integrator = field(default_factory=Integrator)
 
     def __post_init__(self) -> None:
         for name, cls in (
@@ -340,6 +389,7 @@ class Scenario:
             ("l1", L1Settings),
             ("schedule", GainScheduleSettings),
             ("reference", Reference),
+            ("integrator", Integrator),
         ):
             if not isinstance(getattr(self, name), cls):
                 raise ConfigError(f"{name}: expected a {cls.__name__}", field=name)
@@ -371,6 +421,7 @@ class Scenario:
             "reference": self.reference.to_core(),
             "t_end": self.t_end,
             "dt": self.dt,
+            "integrator": self.integrator.to_core(),
             "sample_dt": self.sample_dt,
             "gamma1": self.gamma1,
             "gamma2": self.gamma2,
@@ -392,4 +443,3 @@ class Scenario:
             "kg": float(m.kg),
             "poles": np.asarray([complex(re, im) for re, im in m.poles]),
         }
-

@@ -9,7 +9,10 @@ use pyo3::types::PyDict;
 
 use crate::design::Pole;
 use crate::error::{CoreError, Result};
-use crate::model::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
+use crate::model::{
+    Feedback, IntegratorSpec, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec,
+};
+use crate::multirate::MultirateSettings;
 use crate::nonlinearity::{Drive, Nonlinearity};
 use crate::plant::InputChannel;
 use crate::reference::Reference;
@@ -52,6 +55,12 @@ impl<'py> Section<'py> {
         self.any(key)?
             .extract::<f64>()
             .map_err(|_| CoreError::invalid(self.field(key), "must be a real number"))
+    }
+
+    fn u32(&self, key: &str) -> Result<u32> {
+        self.any(key)?
+            .extract::<u32>()
+            .map_err(|_| CoreError::invalid(self.field(key), "must be a non-negative integer"))
     }
 
     fn str(&self, key: &str) -> Result<String> {
@@ -222,6 +231,26 @@ fn reference(s: &Section<'_>) -> Result<Reference> {
     })
 }
 
+fn integrator(s: &Section<'_>) -> Result<IntegratorSpec> {
+    let kind = s.str("kind")?;
+    Ok(match kind.as_str() {
+        "rk4" => IntegratorSpec::Rk4,
+        "multirate" => IntegratorSpec::Multirate(MultirateSettings {
+            macro_step: s.f64("macro_step")?,
+            ratio: s.f64("ratio")?,
+            correctors: s.u32("correctors")?,
+            startup_step: s.f64("startup_step")?,
+            startup_ratio: s.f64("startup_ratio")?,
+            startup_correctors: s.u32("startup_correctors")?,
+            startup_time: match s.optional("startup_time") {
+                None => None,
+                Some(_) => Some(s.f64("startup_time")?),
+            },
+        }),
+        _ => return Err(unknown(s.field("kind"), &kind, "rk4, multirate")),
+    })
+}
+
 /// Reads a full model spec from the dict written by `Scenario.to_core()`.
 pub fn model_spec(obj: &Bound<'_, PyAny>) -> Result<ModelSpec> {
     let s = section_of(obj, String::new())?;
@@ -239,6 +268,10 @@ pub fn model_spec(obj: &Bound<'_, PyAny>) -> Result<ModelSpec> {
         reference: reference(&s.section("reference")?)?,
         t_end: s.f64("t_end")?,
         dt: s.f64("dt")?,
+        integrator: match s.optional("integrator") {
+            None => IntegratorSpec::Rk4,
+            Some(_) => integrator(&s.section("integrator")?)?,
+        },
         sample_dt: s.f64("sample_dt")?,
         gamma1: s.f64("gamma1")?,
         gamma2: s.f64("gamma2")?,

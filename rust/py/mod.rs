@@ -100,10 +100,10 @@ impl PyModel {
         self.inner.n_samples()
     }
 
-    /// Integration steps over the horizon.
+    /// Ticks of the time grid over the horizon (RK4: steps of dt).
     #[getter]
-    fn n_steps(&self) -> u64 {
-        self.inner.timing.n_steps
+    fn n_ticks(&self) -> u64 {
+        self.inner.timing.n_ticks
     }
 }
 
@@ -185,6 +185,7 @@ fn simulate<'py>(
         ("gain_updates", mt.gain_updates),
         ("n_samples", mt.n_samples),
         ("steps", mt.steps),
+        ("substeps", mt.substeps),
     ] {
         metrics.set_item(k, v)?;
     }

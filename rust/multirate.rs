@@ -1,0 +1,285 @@
+//! A multirate integrator built for the stiffness of this loop.
+//!
+//! The step limit of plain RK4 comes from one fast, lightly damped mode of the adaptation
+//! loop (x̃ with ω̂, θ̂, σ̂), at `ω_f ≈ √(Γ bᵀPb (u_ad² + ‖x‖∞² + 1))` rad/s — about
+//! 48 000 rad/s in the paper cases for the whole run. That mode lives entirely in the
+//! cheap controller half of the state; the expensive plant half (trigonometric
+//! nonlinearity, unmodeled block) is slow. So each macro step `H`:
+//!
+//! 1. **predict** the plant over `H` with RK4, the coupling signal `c` (`ua` or `u_ad`)
+//!    extrapolated from the previous macro step;
+//! 2. **sub-step** the controller with RK4 at `h ≈ ratio/ω_f`, reading the plant state
+//!    from the cubic Hermite interpolant of the predicted plant trajectory;
+//! 3. **correct** the plant over `H` with RK4, now feeding it `c` at `0, H/2, H` from the
+//!    sub-stepped controller; optionally repeat 2–3.
+//!
+//! The start-up transient excites the fast mode hard, and how much the integrator damps
+//! it there moves the cost; so the first `startup_time` seconds (and the same span after
+//! a step of the reference) use a small macro step, a small `ratio` and an extra corrector
+//! pass. Afterwards heavy numerical damping of that mode costs next to nothing in `J`.
+
+use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
+use crate::plant::dot;
+
+/// Settings of the multirate integrator (times in s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultirateSettings {
+    /// Plant (slow) macro step after start-up.
+    pub macro_step: f64,
+    /// Controller sub-step target `h · ω_f` after start-up (RK4 is stable up to 2.8).
+    pub ratio: f64,
+    /// Corrector passes after start-up (≥ 1).
+    pub correctors: u32,
+    /// Macro step during start-up.
+    pub startup_step: f64,
+    /// `h · ω_f` during start-up.
+    pub startup_ratio: f64,
+    /// Corrector passes during start-up.
+    pub startup_correctors: u32,
+    /// Length of the careful phase; `None` = `10 / |Re p|` of the slowest pole of `Am`.
+    pub startup_time: Option<f64>,
+}
+
+impl Default for MultirateSettings {
+    fn default() -> Self {
+        MultirateSettings {
+            macro_step: 1e-3,
+            ratio: 2.0,
+            correctors: 1,
+            startup_step: 1e-4,
+            startup_ratio: 0.25,
+            startup_correctors: 2,
+            startup_time: None,
+        }
+    }
+}
+
+/// Most controller sub-steps in one macro step; a run needing more is far outside any
+/// sensible regime and is left to the divergence check.
+const MAX_SUBSTEPS: u64 = 1 << 16;
+
+/// Sub-step budget and coupling constants precomputed from the model.
+#[derive(Debug, Clone)]
+pub struct Multirate {
+    /// `Γ · bᵀPb`.
+    gamma_bpb: f64,
+    /// A bound on the other fast rates (spectral radius of `Am`, filter and lag poles).
+    base_rate: f64,
+    /// Coupling values at `−H, −H/2, 0` of the previous macro step of length `prev_h`.
+    history: Option<(f64, [f64; 3])>,
+    k: [State; 4],
+    tmp: State,
+    slow_start: State,
+    slow_rate_start: State,
+    slow_rate_end: State,
+}
+
+/// Per-step options chosen by the caller (careful phase or not).
+#[derive(Debug, Clone, Copy)]
+pub struct MacroStep {
+    pub h: f64,
+    pub ratio: f64,
+    pub correctors: u32,
+}
+
+/// What a macro step reports back.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MacroOutcome {
+    /// Controller sub-steps taken (all passes).
+    pub substeps: u64,
+    /// Largest |u| seen at the sub-step ends of the last pass.
+    pub peak_u: f64,
+}
+
+impl Multirate {
+    /// Prepares the integrator for `cl`'s model.
+    pub fn new(cl: &ClosedLoop<'_>) -> Self {
+        let m = cl.model;
+        let n = m.plant.n;
+        let bpb = dot(&m.plant.b[..n], &m.l1.pb[..n]);
+        let mut am_norm = 0.0f64;
+        for i in 0..n {
+            let row: f64 = m.l1.am[i][..n].iter().map(|v| v.abs()).sum();
+            am_norm = am_norm.max(row);
+        }
+        let lag = match m.plant.channel {
+            crate::plant::InputChannel::Lag { omega_a } => omega_a,
+            _ => 0.0,
+        };
+        Multirate {
+            gamma_bpb: m.l1.gamma * bpb.abs(),
+            base_rate: am_norm + lag,
+            history: None,
+            k: [[0.0; MAX_STATE]; 4],
+            tmp: [0.0; MAX_STATE],
+            slow_start: [0.0; MAX_STATE],
+            slow_rate_start: [0.0; MAX_STATE],
+            slow_rate_end: [0.0; MAX_STATE],
+        }
+    }
+
+    /// Forgets the coupling history (after a jump in the inputs).
+    pub fn reset(&mut self) {
+        self.history = None;
+    }
+
+    /// The fast rate estimate `ω_f` (rad/s) at state `s`.
+    fn fast_rate(&self, cl: &ClosedLoop<'_>, s: &State) -> f64 {
+        let n = cl.layout.n;
+        let u_ad = cl.u_ad(s);
+        let x_inf = s[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // The filter pole k·ω̂ grows with the gain; count it too.
+        let filter = cl.k * cl.model.l1.omega_set.upper();
+        (self.gamma_bpb * (u_ad * u_ad + x_inf * x_inf + 1.0)).sqrt() + self.base_rate + filter
+    }
+
+    /// Advances the whole loop state `s` from `t` by `step.h`.
+    pub fn step(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        t: f64,
+        step: MacroStep,
+        s: &mut State,
+    ) -> MacroOutcome {
+        let h = step.h;
+        let l = cl.layout;
+        let n = l.n;
+        let (se, dim) = (l.slow_end, l.dim);
+
+        let c0 = cl.coupling(s);
+        self.slow_start[..se].copy_from_slice(&s[..se]);
+        cl.slow_rhs(t, s, c0, &mut self.slow_rate_start);
+
+        // Extrapolate the coupling over the new step from the last one (quadratic through
+        // its values at −H, −H/2, 0), or hold it when there is no usable history.
+        let mut coupling = match self.history {
+            Some((ph, [a, b, _])) if ph == h => {
+                [c0, a - 3.0 * b + 3.0 * c0, 3.0 * a - 8.0 * b + 6.0 * c0]
+            }
+            _ => [c0, c0, c0],
+        };
+
+        let fast_start: State = *s;
+        let mut substeps = (h * self.fast_rate(cl, s) / step.ratio).ceil() as u64;
+        substeps = substeps.clamp(2, MAX_SUBSTEPS);
+        substeps += substeps % 2;
+        let hf = h / substeps as f64;
+
+        let mut out = MacroOutcome::default();
+        // Plant predictor.
+        self.slow_rk4(cl, t, h, coupling, s);
+        for _ in 0..step.correctors.max(1) {
+            cl.slow_rhs(t + h, s, coupling[2], &mut self.slow_rate_end);
+            // Controller sub-steps over the plant's Hermite interpolant.
+            let slow_end_state: State = *s;
+            s[se..dim].copy_from_slice(&fast_start[se..dim]);
+            let mut peak = 0.0f64;
+            for j in 0..substeps {
+                let tj = j as f64 * hf;
+                self.fast_rk4(cl, t, tj, hf, h, &slow_end_state, s);
+                let tau = tj + hf;
+                let x = self.hermite(n, tau / h, h, &slow_end_state);
+                peak = peak.max((cl.u_ad(s) - dot(&cl.model.plant.km[..n], &x[..n])).abs());
+                if j + 1 == substeps / 2 {
+                    coupling[1] = cl.coupling(s);
+                }
+            }
+            coupling[2] = cl.coupling(s);
+            out.substeps += substeps;
+            out.peak_u = peak;
+            // Plant corrector with the sub-stepped coupling.
+            let fast_end: State = *s;
+            s[..se].copy_from_slice(&self.slow_start[..se]);
+            self.slow_rk4(cl, t, h, coupling, s);
+            s[se..dim].copy_from_slice(&fast_end[se..dim]);
+        }
+        self.history = Some((h, coupling));
+        out
+    }
+
+    /// Classical RK4 on the slow block with the coupling given at `t, t+h/2, t+h`;
+    /// `s[..slow_end]` holds the start state and receives the result.
+    fn slow_rk4(&mut self, cl: &ClosedLoop<'_>, t: f64, h: f64, c: [f64; 3], s: &mut State) {
+        let se = cl.layout.slow_end;
+        let half = 0.5 * h;
+        let [k1, k2, k3, k4] = &mut self.k;
+        let tmp = &mut self.tmp;
+        cl.slow_rhs(t, s, c[0], k1);
+        for i in 0..se {
+            tmp[i] = s[i] + half * k1[i];
+        }
+        cl.slow_rhs(t + half, tmp, c[1], k2);
+        for i in 0..se {
+            tmp[i] = s[i] + half * k2[i];
+        }
+        cl.slow_rhs(t + half, tmp, c[1], k3);
+        for i in 0..se {
+            tmp[i] = s[i] + h * k3[i];
+        }
+        cl.slow_rhs(t + h, tmp, c[2], k4);
+        let sixth = h / 6.0;
+        for i in 0..se {
+            s[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+
+    /// The plant state at `θ = τ/H ∈ [0, 1]` of the macro step from the cubic Hermite
+    /// interpolant of its end values and rates.
+    #[inline]
+    fn hermite(&self, n: usize, theta: f64, h: f64, end: &State) -> [f64; crate::plant::MAX_N] {
+        let t2 = theta * theta;
+        let t3 = t2 * theta;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = (t3 - 2.0 * t2 + theta) * h;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = (t3 - t2) * h;
+        let mut x = [0.0; crate::plant::MAX_N];
+        for i in 0..n {
+            x[i] = h00 * self.slow_start[i]
+                + h10 * self.slow_rate_start[i]
+                + h01 * end[i]
+                + h11 * self.slow_rate_end[i];
+        }
+        x
+    }
+
+    /// One RK4 sub-step of the fast block from `t0 + tau` by `hf`, the plant state read
+    /// from the interpolant over the macro step `[t0, t0 + h]`.
+    #[allow(clippy::too_many_arguments)]
+    fn fast_rk4(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        t0: f64,
+        tau: f64,
+        hf: f64,
+        h: f64,
+        slow_end_state: &State,
+        s: &mut State,
+    ) {
+        let (se, dim, n) = (cl.layout.slow_end, cl.layout.dim, cl.layout.n);
+        let half = 0.5 * hf;
+        let x0 = self.hermite(n, tau / h, h, slow_end_state);
+        let xm = self.hermite(n, (tau + half) / h, h, slow_end_state);
+        let x1 = self.hermite(n, (tau + hf) / h, h, slow_end_state);
+        let [k1, k2, k3, k4] = &mut self.k;
+        let tmp = &mut self.tmp;
+        let t = t0 + tau;
+        cl.fast_rhs(t, s, &x0[..n], k1);
+        for i in se..dim {
+            tmp[i] = s[i] + half * k1[i];
+        }
+        cl.fast_rhs(t + half, tmp, &xm[..n], k2);
+        for i in se..dim {
+            tmp[i] = s[i] + half * k2[i];
+        }
+        cl.fast_rhs(t + half, tmp, &xm[..n], k3);
+        for i in se..dim {
+            tmp[i] = s[i] + hf * k3[i];
+        }
+        cl.fast_rhs(t + hf, tmp, &x1[..n], k4);
+        let sixth = hf / 6.0;
+        for i in se..dim {
+            s[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+}
