@@ -16,6 +16,22 @@ use crate::lti::MAX_ORDER;
 use crate::model::Model;
 use crate::plant::{dot, InputChannel, MAX_N};
 
+/// Calls `self.$f::<N>(args)` with `N` the runtime plant order `$n` (1 to `MAX_N`).
+macro_rules! by_order {
+    ($n:expr, $f:ident, $self:ident, $($arg:expr),*) => {
+        match $n {
+            1 => $self.$f::<1>($($arg),*),
+            2 => $self.$f::<2>($($arg),*),
+            3 => $self.$f::<3>($($arg),*),
+            4 => $self.$f::<4>($($arg),*),
+            5 => $self.$f::<5>($($arg),*),
+            6 => $self.$f::<6>($($arg),*),
+            7 => $self.$f::<7>($($arg),*),
+            _ => $self.$f::<8>($($arg),*),
+        }
+    };
+}
+
 /// Capacity of the fixed-size state buffer.
 pub const MAX_STATE: usize = 2 * MAX_N + 1 + MAX_ORDER + 3 + MAX_ORDER;
 
@@ -148,10 +164,15 @@ impl<'a> ClosedLoop<'a> {
     /// signal `c` (see [`ClosedLoop::coupling`]) supplied from outside.
     #[inline]
     pub fn slow_rhs(&self, t: f64, s: &[f64], c: f64, ds: &mut [f64]) {
+        by_order!(self.layout.n, slow_rhs_n, self, t, s, c, ds)
+    }
+
+    #[inline(always)]
+    fn slow_rhs_n<const N: usize>(&self, t: f64, s: &[f64], c: f64, ds: &mut [f64]) {
         let plant = &self.model.plant;
         let l = &self.layout;
-        let n = l.n;
-        let x = &s[..n];
+        let n = N;
+        let x: &[f64; N] = s[..N].try_into().expect("state holds x");
         let w_in = match plant.channel {
             InputChannel::Lag { .. } => c,
             InputChannel::Identity => c - dot(&plant.km[..n], x),
@@ -167,27 +188,37 @@ impl<'a> ClosedLoop<'a> {
             None => 0.0,
         };
         let drive = w_in + plant.nonlinearity.eval(x, z, t);
-        for i in 0..n {
-            ds[i] = dot(&plant.a[i][..n], x) + plant.b[i] * drive;
+        for i in 0..N {
+            ds[i] = dot(&plant.a[i][..N], x) + plant.b[i] * drive;
         }
     }
 
     /// Writes the fast derivative (input lag, predictor, adaptive laws, filter) into
-    /// `ds[slow_end..dim]`, reading the plant state from `x` (length n) rather than `s`.
+    /// `ds[slow_end..dim]`, reading the plant state from `x` (length n) rather than `s`
+    /// and the reference value `r` from the caller (who may interpolate it).
     #[inline]
-    pub fn fast_rhs(&self, t: f64, s: &[f64], x: &[f64], ds: &mut [f64]) -> Signals {
-        let m = self.model;
-        let plant = &m.plant;
-        let ctrl = &m.l1;
+    pub fn fast_rhs(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) -> f64 {
+        by_order!(self.layout.n, fast_rhs_n, self, s, x, r, ds)
+    }
+
+    // Monomorphised per plant order so the small loops unroll and lose their bounds
+    // checks: this is the innermost function of the multirate scheme.
+    #[inline(always)]
+    fn fast_rhs_n<const N: usize>(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) -> f64 {
+        let plant = &self.model.plant;
+        let ctrl = &self.model.l1;
         let l = &self.layout;
-        let n = l.n;
+        let n = N;
+        let x: &[f64; N] = x[..N].try_into().expect("x has n entries");
 
         let u_ad = self.u_ad(s);
         let u = u_ad - dot(&plant.km[..n], x);
         if let (Some(i), InputChannel::Lag { omega_a }) = (l.ua, plant.channel) {
             ds[i] = omega_a * (u - s[i]);
         }
-        let x_hat = &s[l.x_hat..l.x_hat + n];
+        let x_hat: &[f64; N] = s[l.x_hat..l.x_hat + N]
+            .try_into()
+            .expect("state holds x_hat");
         let mut x_inf = 0.0f64;
         let mut xt_pb = 0.0;
         for i in 0..n {
@@ -196,26 +227,35 @@ impl<'a> ClosedLoop<'a> {
         }
         let (w, th, sg) = (s[l.est], s[l.est + 1], s[l.est + 2]);
         let eta = w * u_ad + th * x_inf + sg;
-        for i in 0..n {
-            ds[l.x_hat + i] = dot(&ctrl.am[i][..n], x_hat) + plant.b[i] * eta;
+        let dxh: &mut [f64; N] = (&mut ds[l.x_hat..l.x_hat + N])
+            .try_into()
+            .expect("derivative holds x_hat");
+        for i in 0..N {
+            dxh[i] = dot(&ctrl.am[i][..N], x_hat) + plant.b[i] * eta;
         }
         let rates = adaptive_laws(ctrl, [w, th, sg], xt_pb, u_ad, x_inf);
         ds[l.est..l.est + 3].copy_from_slice(&rates);
 
-        let (r, dr) = m.reference.eval(t);
         ctrl.filter.derivative(
             &s[l.xi..l.xi + l.xi_len],
             -self.k * (eta - ctrl.kg * r),
             &mut ds[l.xi..l.xi + l.xi_len],
         );
-        Signals { u_ad, u, r, dr }
+        u
     }
 
     /// Writes the derivative of the whole loop into `ds` and returns the signals used.
     #[inline]
     pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) -> Signals {
+        let (r, dr) = self.model.reference.eval(t);
         self.slow_rhs(t, s, self.coupling(s), ds);
-        self.fast_rhs(t, s, &s[..self.layout.n], ds)
+        let u = self.fast_rhs(s, &s[..self.layout.n], r, ds);
+        Signals {
+            u_ad: self.u_ad(s),
+            u,
+            r,
+            dr,
+        }
     }
 
     /// Clamps the three estimates into their sets; returns how many moved.

@@ -97,8 +97,12 @@ impl Siso {
     }
 
     /// Output `C ζ + d v`.
-    #[inline]
+    #[inline(always)]
     pub fn output(&self, state: &[f64], input: f64) -> f64 {
+        if self.order == 1 {
+            // The paper's 1/s: the common case on the hot path.
+            return self.feedthrough * input + self.num[0] * state[0];
+        }
         let mut y = self.feedthrough * input;
         for i in 0..self.order {
             y += self.num[i] * state[i];
@@ -107,8 +111,12 @@ impl Siso {
     }
 
     /// Writes `ζ̇ = A ζ + B v` into `deriv`.
-    #[inline]
+    #[inline(always)]
     pub fn derivative(&self, state: &[f64], input: f64, deriv: &mut [f64]) {
+        if self.order == 1 {
+            deriv[0] = input - self.den[0] * state[0];
+            return;
+        }
         let m = self.order;
         let mut last = input;
         for i in 0..m {

@@ -19,7 +19,7 @@
 //! pass. Afterwards heavy numerical damping of that mode costs next to nothing in `J`.
 
 use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
-use crate::plant::dot;
+use crate::plant::{dot, MAX_N};
 
 /// Settings of the multirate integrator (times in s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,11 +44,11 @@ impl Default for MultirateSettings {
     fn default() -> Self {
         MultirateSettings {
             macro_step: 1e-3,
-            ratio: 2.0,
+            ratio: 2.5,
             correctors: 1,
             startup_step: 1e-4,
             startup_ratio: 0.25,
-            startup_correctors: 2,
+            startup_correctors: 1,
             startup_time: None,
         }
     }
@@ -147,6 +147,10 @@ impl Multirate {
         let (se, dim) = (l.slow_end, l.dim);
 
         let c0 = cl.coupling(s);
+        // The reference is smooth on the macro step: interpolate it like the plant.
+        let (ra, dra) = cl.model.reference.eval(t);
+        let (rb, drb) = cl.model.reference.eval(t + h);
+        let r_ends = [ra, dra, rb, drb];
         self.slow_start[..se].copy_from_slice(&s[..se]);
         cl.slow_rhs(t, s, c0, &mut self.slow_rate_start);
 
@@ -174,15 +178,29 @@ impl Multirate {
             let slow_end_state: State = *s;
             s[se..dim].copy_from_slice(&fast_start[se..dim]);
             let mut peak = 0.0f64;
+            let mut x_prev = self.hermite(n, 0.0, h, &slow_end_state);
+            let mut r_prev = r_ends[0];
+            let mid = substeps / 2;
             for j in 0..substeps {
-                let tj = j as f64 * hf;
-                self.fast_rk4(cl, t, tj, hf, h, &slow_end_state, s);
-                let tau = tj + hf;
-                let x = self.hermite(n, tau / h, h, &slow_end_state);
-                peak = peak.max((cl.u_ad(s) - dot(&cl.model.plant.km[..n], &x[..n])).abs());
-                if j + 1 == substeps / 2 {
+                let tm = (j as f64 + 0.5) * hf / h;
+                let t1 = (j + 1) as f64 * hf / h;
+                let xm = self.hermite(n, tm, h, &slow_end_state);
+                let x1 = self.hermite(n, t1, h, &slow_end_state);
+                let rm = interpolate(tm, h, r_ends);
+                let r1 = interpolate(t1, h, r_ends);
+                self.fast_rk4(
+                    cl,
+                    hf,
+                    [&x_prev[..n], &xm[..n], &x1[..n]],
+                    [r_prev, rm, r1],
+                    s,
+                );
+                peak = peak.max((cl.u_ad(s) - dot(&cl.model.plant.km[..n], &x1[..n])).abs());
+                if j + 1 == mid {
                     coupling[1] = cl.coupling(s);
                 }
+                x_prev = x1;
+                r_prev = r1;
             }
             coupling[2] = cl.coupling(s);
             out.substeps += substeps;
@@ -226,60 +244,70 @@ impl Multirate {
     /// The plant state at `θ = τ/H ∈ [0, 1]` of the macro step from the cubic Hermite
     /// interpolant of its end values and rates.
     #[inline]
-    fn hermite(&self, n: usize, theta: f64, h: f64, end: &State) -> [f64; crate::plant::MAX_N] {
-        let t2 = theta * theta;
-        let t3 = t2 * theta;
-        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-        let h10 = (t3 - 2.0 * t2 + theta) * h;
-        let h01 = -2.0 * t3 + 3.0 * t2;
-        let h11 = (t3 - t2) * h;
-        let mut x = [0.0; crate::plant::MAX_N];
+    fn hermite(&self, n: usize, theta: f64, h: f64, end: &State) -> [f64; MAX_N] {
+        let w = hermite_weights(theta, h);
+        let mut x = [0.0; MAX_N];
         for i in 0..n {
-            x[i] = h00 * self.slow_start[i]
-                + h10 * self.slow_rate_start[i]
-                + h01 * end[i]
-                + h11 * self.slow_rate_end[i];
+            x[i] = w[0] * self.slow_start[i]
+                + w[1] * self.slow_rate_start[i]
+                + w[2] * end[i]
+                + w[3] * self.slow_rate_end[i];
         }
         x
     }
 
-    /// One RK4 sub-step of the fast block from `t0 + tau` by `hf`, the plant state read
-    /// from the interpolant over the macro step `[t0, t0 + h]`.
-    #[allow(clippy::too_many_arguments)]
+    /// One RK4 sub-step of the fast block by `hf`, with the plant state and reference
+    /// given at the start, middle and end of the sub-step.
+    #[inline]
     fn fast_rk4(
         &mut self,
         cl: &ClosedLoop<'_>,
-        t0: f64,
-        tau: f64,
         hf: f64,
-        h: f64,
-        slow_end_state: &State,
+        x: [&[f64]; 3],
+        r: [f64; 3],
         s: &mut State,
     ) {
-        let (se, dim, n) = (cl.layout.slow_end, cl.layout.dim, cl.layout.n);
+        let (se, dim) = (cl.layout.slow_end, cl.layout.dim);
         let half = 0.5 * hf;
-        let x0 = self.hermite(n, tau / h, h, slow_end_state);
-        let xm = self.hermite(n, (tau + half) / h, h, slow_end_state);
-        let x1 = self.hermite(n, (tau + hf) / h, h, slow_end_state);
         let [k1, k2, k3, k4] = &mut self.k;
         let tmp = &mut self.tmp;
-        let t = t0 + tau;
-        cl.fast_rhs(t, s, &x0[..n], k1);
+        cl.fast_rhs(s, x[0], r[0], k1);
         for i in se..dim {
             tmp[i] = s[i] + half * k1[i];
         }
-        cl.fast_rhs(t + half, tmp, &xm[..n], k2);
+        cl.fast_rhs(tmp, x[1], r[1], k2);
         for i in se..dim {
             tmp[i] = s[i] + half * k2[i];
         }
-        cl.fast_rhs(t + half, tmp, &xm[..n], k3);
+        cl.fast_rhs(tmp, x[1], r[1], k3);
         for i in se..dim {
             tmp[i] = s[i] + hf * k3[i];
         }
-        cl.fast_rhs(t + hf, tmp, &x1[..n], k4);
+        cl.fast_rhs(tmp, x[2], r[2], k4);
         let sixth = hf / 6.0;
         for i in se..dim {
             s[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         }
     }
+}
+
+/// The cubic Hermite interpolant of `[y₀, ẏ₀, y₁, ẏ₁]` at `θ` on an interval of length `h`.
+#[inline]
+fn interpolate(theta: f64, h: f64, ends: [f64; 4]) -> f64 {
+    let w = hermite_weights(theta, h);
+    w[0] * ends[0] + w[1] * ends[1] + w[2] * ends[2] + w[3] * ends[3]
+}
+
+/// Cubic Hermite basis at `θ` for an interval of length `h`, as weights of
+/// `(y₀, ẏ₀, y₁, ẏ₁)`.
+#[inline]
+fn hermite_weights(theta: f64, h: f64) -> [f64; 4] {
+    let t2 = theta * theta;
+    let t3 = t2 * theta;
+    [
+        2.0 * t3 - 3.0 * t2 + 1.0,
+        (t3 - 2.0 * t2 + theta) * h,
+        -2.0 * t3 + 3.0 * t2,
+        (t3 - t2) * h,
+    ]
 }

@@ -332,14 +332,14 @@ RULES = {de: dict(zip(_COLS, row, strict=True)) for de, row in _TABLE.items()}
 OUTPUT_UNIVERSE = (0.0, 12.0)
 
 
-def trimf(x: float, l: float, c: float, h: float) -> float:
-    """MATLAB trimf; a side with l = c (or c = h) is vertical."""
-    if x < l or x > h:
+def trimf(x: float, left: float, c: float, h: float) -> float:
+    """MATLAB trimf; a side with left = c (or c = h) is vertical."""
+    if x < left or x > h:
         return 0.0
     if x == c:
         return 1.0
     if x < c:
-        return (x - l) / (c - l)
+        return (x - left) / (c - left)
     return (h - x) / (h - c)
 
 
@@ -377,11 +377,11 @@ def mamdani_gain(params, e_n: float, de_n: float) -> float | None:
     sides = []  # (y0, y1, slope, intercept) of each sloped side
     pts = {lo, hi}
     for lab in active:
-        l, c, h = mfs[lab]
-        pts.update((l, c, h))
-        for y0, y1 in ((l, c), (c, h)):
+        left, c, h = mfs[lab]
+        pts.update((left, c, h))
+        for y0, y1, rising in ((left, c, True), (c, h, False)):
             if y1 > y0:
-                s = 1.0 / (y1 - y0) if (y0, y1) == (l, c) else -1.0 / (y1 - y0)
+                s = 1.0 / (y1 - y0) if rising else -1.0 / (y1 - y0)
                 q = -s * y0 if s > 0 else -s * y1  # μ = s y + q, zero at the foot
                 sides.append((y0, y1, s, q))
                 for a in active.values():

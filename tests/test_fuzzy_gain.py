@@ -243,7 +243,8 @@ def test_operators_vs_skfuzzy_defuzz(ops, mode):
         else:
             implied = [w * t for w, t in zip(lv, terms, strict=True)]
         agg = np.fmax.reduce(implied)
-        assert g.evaluate(a, b) == pytest.approx(skfuzzy.defuzz(y, agg, mode), abs=2e-3)
+        # No vertical edges here, so a 0.001 grid errs at O(h^2) (observed <= 1e-6).
+        assert g.evaluate(a, b) == pytest.approx(skfuzzy.defuzz(y, agg, mode), abs=1e-5)
 
 
 def test_weighted_average_ignores_implication_and_aggregation():
@@ -512,25 +513,17 @@ def test_evaluate_shape_errors():
     raises_config(lambda: one.surface(5), "inputs", msg_part="two-input")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: VL_l = VL_c = 8 is inside PAPER_BOUNDS (VL_l's upper = VL_c's lower) but "
-    "gives VL = [8, 8, 8], which the triangle check (l < h) rejects; PSO clips to the box, "
-    "so it can land there and cost_batch raises",
-)
 def test_every_box_point_is_accepted():
+    # VL_l's upper bound meets VL_c's lower one: VL = [8, 8, 8] has zero width. It adds no
+    # area; where it alone fires the answer is its peak (the limit of the centroid).
     p = np.array(f.PAPER_REFERENCE_PARAMS, dtype=float)
     p[0], p[1] = BOUNDS[0, 0], BOUNDS[1, 1]
-    FuzzyGain.paper(p)
+    g = FuzzyGain.paper(p)
+    assert g.evaluate(1.0, 1.0) == 8.0
+    sc = f.paper_scenario(1, t_end=0.05)
+    assert np.isfinite(f.cost_batch(sc, p[None, :])).all()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: VL = [8 - 1 ulp, 8, 8] (VL_l = nextafter(8, 0), VL_c = 8, inside the box): "
-    "at (1, 1) only VL fires, fully, yet evaluate gives None; the exact centroid's midpoint "
-    "probe of the 1-ulp piece rounds onto an endpoint, so the piece is dropped and the area "
-    "is 0. With a 2-ulp width the answer is 8 - 6e-16 as expected",
-)
 def test_one_ulp_wide_vl_still_answers():
     p = np.array(f.PAPER_REFERENCE_PARAMS, dtype=float)
     p[0], p[1] = 8.0, np.nextafter(8.0, 0.0)

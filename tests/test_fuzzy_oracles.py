@@ -17,8 +17,9 @@ checked below, so there is no shoulder disagreement to allow for.
 Workload: the hand-picked set plus 20 seeded random 9-vectors uniform in
 ``PAPER_BOUNDS``, 500 random input points each. scikit-fuzzy runs all 21 × 500 at every
 resolution; pyfuzzylite (vectorised, but ~2 s per 500 points at 24 000 cells) runs all
-21 × 500 at 1200 cells and a fixed 120-point subset of each set at all three
-resolutions. ``skfuzzy.control`` (a Python loop per point) runs 40 points per set on 3 sets.
+21 × 500 at 1200 cells and a fixed 100-point subset of each set at all three
+resolutions. ``skfuzzy.control`` (a Python loop per point) runs 30 points on 3 sets, then 20 at
+12 001 points.
 """
 
 # ruff: noqa: E402  (imports follow the sys.path line that makes _fuzzy_reference importable)
@@ -41,7 +42,7 @@ fl = pytest.importorskip("fuzzylite")
 
 N_RANDOM_SETS = 20
 N_POINTS = 500
-FL_SUBSET = 120
+FL_SUBSET = 100
 SKF_SIZES = (1201, 12001, 24001)  # universe points -> h = 0.01, 0.001, 0.0005
 FL_CELLS = (1200, 12000, 24000)  # midpoint cells  -> same spacings
 
@@ -148,14 +149,15 @@ def test_skfuzzy_reference_set_error_is_the_smeared_edge(workload):
 
 def test_skfuzzy_control_pipeline(workload):
     """The full skfuzzy.control system (its own fuzzification, rule firing, upsampled
-    consequent universe, defuzz) on 40 points of three parameter sets."""
+    consequent universe, defuzz): 30 points of three parameter sets at 1201 universe
+    points, 20 points of one set at 12 001 (a Python loop per point, so few points)."""
     params, points, ours = workload
-    for n in (1201, 12001):
+    for n, sets, m in ((1201, (0, 1, 2), 30), (12001, (1,), 20)):
         h = spacing(n - 1)
         worst = 0.0
-        for k in (0, 1, 2):
+        for k in sets:
             sim = ref.skfuzzy_control_system(params[k], n)
-            for (e, de), o in zip(points[k, :40], ours[k, :40], strict=True):
+            for (e, de), o in zip(points[k, :m], ours[k, :m], strict=True):
                 sim.input["e"] = e
                 sim.input["de"] = de
                 sim.compute()

@@ -43,6 +43,7 @@ from reference_loop import (
     SAMPLE_DT,
     design,
     divergence_time,
+    mamdani_gain,
     paper_poles,
     run_fixed,
     run_scheduled,
@@ -228,11 +229,42 @@ def check_fuzzy_against_reference(r, ref, j_rel, k_abs, om_abs, u_rel):
     assert peak_rel(r.e, ref["e"]) < u_rel
 
 
+def independent_flc(params):
+    p = np.array(params, dtype=float)
+    return lambda e_n, de_n: mamdani_gain(p, e_n, de_n)
+
+
+def flc_param_sets():
+    rng = np.random.default_rng(20150)
+    lo, hi = f.PAPER_BOUNDS[:, 0], f.PAPER_BOUNDS[:, 1]
+    sets = [np.asarray(f.PAPER_REFERENCE_PARAMS, dtype=float), lo.copy(), hi.copy()]
+    sets += [lo + rng.random(9) * (hi - lo) for _ in range(3)]
+    return sets
+
+
+@pytest.mark.parametrize("i", range(6))
+def test_fuzzy_gain_matches_independent_mamdani(i):
+    """FuzzyGain.evaluate vs reference_loop.mamdani_gain (exact centroid, written from
+    SPEC §3–§4) on a grid including every MF breakpoint. Measured max |Δ| = 5.3e-15."""
+    p = flc_param_sets()[i]
+    g = f.FuzzyGain.paper(p)
+    grid = np.unique(np.concatenate([np.linspace(0.0, 1.0, 21), [0.08, 0.25, 0.5, 0.003, 0.999]]))
+    worst = 0.0
+    for a in grid:
+        for b in grid:
+            x, y = g.evaluate(float(a), float(b)), mamdani_gain(p, float(a), float(b))
+            assert (x is None) == (y is None), (a, b, x, y)
+            if x is not None:
+                worst = max(worst, abs(x - y))
+    assert worst < 1e-12
+
+
 def test_fuzzy_gain_case1_8s_matches_scheduled_lsoda():
     sc = f.paper_scenario(1)
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, f.PAPER_REFERENCE_PARAMS)
-    ref = run_scheduled(1, sc.t_end, g.evaluate)  # ≈ 16 s
+    # The reference schedule uses the independent FLC, not FuzzyGain.evaluate.
+    ref = run_scheduled(1, sc.t_end, independent_flc(f.PAPER_REFERENCE_PARAMS))  # ≈ 20 s
     # Measured: J 2.1e-9, k 1.7e-9, ω̂ 8.3e-6, u 5.4e-8, e 2.0e-9.
     check_fuzzy_against_reference(r, ref, j_rel=1e-6, k_abs=1e-6, om_abs=1e-4, u_rel=1e-6)
     # The FuzzyGain object and the params array give the same run.
@@ -247,7 +279,7 @@ def test_fuzzy_gain_case3_1s_matches_scheduled_lsoda():
     sc = dataclasses.replace(sc, t_end=1.0)
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, g)
-    ref = run_scheduled(3, 1.0, g.evaluate)  # ≈ 11 s
+    ref = run_scheduled(3, 1.0, independent_flc(f.PAPER_REFERENCE_PARAMS))  # ≈ 11 s
     # Measured: J 4.9e-10, k 3.2e-10, ω̂ 7.7e-7.
     check_fuzzy_against_reference(r, ref, j_rel=1e-6, k_abs=1e-6, om_abs=1e-4, u_rel=1e-6)
 
@@ -257,7 +289,7 @@ def test_fuzzy_gain_case3_8s_matches_scheduled_lsoda():
     sc = f.paper_scenario(3)
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, g)
-    ref = run_scheduled(3, sc.t_end, g.evaluate)
+    ref = run_scheduled(3, sc.t_end, independent_flc(f.PAPER_REFERENCE_PARAMS))
     check_fuzzy_against_reference(r, ref, j_rel=1e-6, k_abs=1e-6, om_abs=1e-4, u_rel=1e-6)
 
 

@@ -7,6 +7,8 @@ Examples::
     fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
     fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
+    fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
 """
 
 from __future__ import annotations
@@ -63,6 +65,22 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+
+    rep = sub.add_parser(
+        "reproduce", help="regenerate the paper's figures, metrics table and report"
+    )
+    rep.add_argument("--out", type=Path, required=True, help="output folder")
+    rep.add_argument("--quick", action="store_true", help="tiny sizes for tests and CI")
+    rep.add_argument(
+        "--from",
+        dest="from_result",
+        type=Path,
+        default=None,
+        help="a result.json from 'fuzzy-l1 optimize' or an earlier run: skip the PSO",
+    )
+    rep.add_argument("--seed", type=int, default=0)
+    rep.add_argument("--workers", type=int, default=None, help="threads (default: all)")
+    rep.add_argument("--no-progress", action="store_true")
     return parser
 
 
@@ -160,10 +178,28 @@ def _cmd_optimize(args) -> int:
     return 0
 
 
+def _cmd_reproduce(args) -> int:
+    from .reproduce import reproduce
+
+    out = reproduce(
+        args.out,
+        quick=args.quick,
+        from_result=args.from_result,
+        seed=args.seed,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    for key, v in out["verdicts"].items():
+        print(f"claim ({key}) {v['verdict']}: {v['numbers']}")
+    print(f"wrote {out['out_dir'] / 'report.md'}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the process exit status."""
     args = build_parser().parse_args(argv)
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
+    handlers["reproduce"] = _cmd_reproduce
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

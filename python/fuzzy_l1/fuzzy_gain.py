@@ -216,7 +216,20 @@ class FuzzyGain:
         for i, row_label in enumerate(PAPER_ORDER):
             for j, col_label in enumerate(PAPER_ORDER):
                 table[order[row_label]][order[col_label]] = PAPER_RULE_TABLE[i][j]
-        gain = cls([e, de], out, table)
+        gain = cls.__new__(cls)
+        gain.inputs = (e, de)
+        gain.output = out
+        gain.rules = gain._normalise_rules(table)
+        gain.operators = {
+            "and_op": "min",
+            "implication": "min",
+            "aggregation": "max",
+            "defuzzifier": "centroid",
+            "resolution": 1001,
+        }
+        # The core's own paper system: it also accepts the box corner VL_l = VL_c = 8,
+        # where VL is a zero-width triangle that the general constructor rejects.
+        gain.system = _core.FuzzySystem.paper([float(v) for v in arr])
         gain.params = arr.copy()
         gain.params.setflags(write=False)
         return gain

@@ -80,10 +80,12 @@ def _figure(plt, figsize: tuple[float, float]):
     return plt.figure(figsize=figsize, layout="constrained")
 
 
-def _legend_above(fig, handles, labels) -> None:
-    """One legend for the whole figure, above the axes, so it never covers data."""
+def _figure_legend(fig, handles, labels) -> None:
+    """One legend for the whole figure, below the axes, so it never covers data (below, not
+    above: matplotlib's constrained layout would stack an "outside upper" legend on top of
+    the suptitle)."""
     if handles:
-        fig.legend(handles, labels, loc="outside upper center", ncols=min(len(labels), 5))
+        fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 5))
 
 
 # --------------------------------------------------------------------- membership functions
@@ -117,12 +119,15 @@ def _draw_terms(ax, terms, universe, *, colors=None, style="-", alpha=1.0, annot
         (line,) = ax.plot(x, mu, style, color=color, alpha=alpha, label=label)
         lines.append(line)
         if annotate:
+            peak = _term_peak(kind, params)
+            # Labels of terms peaking on the universe's edge go inwards, not off the axes.
+            ha = "left" if peak <= universe[0] else "right" if peak >= universe[1] else "center"
             ax.annotate(
                 label,
-                (_term_peak(kind, params), 1.0),
+                (peak, 1.0),
                 xytext=(0, 4),
                 textcoords="offset points",
-                ha="center",
+                ha=ha,
                 va="bottom",
                 color=color,
                 fontweight="bold",
@@ -156,6 +161,7 @@ def plot_input_mfs(gain=None):
     g = _default_gain(gain)
     names = {"e": "normalised error e_n = min(kp·|e|, 1) (–)",
              "de": "normalised error rate ė_n = min(kd·|ė|, 1) (–)"}  # fmt: skip
+    titles = {"e": "input 1: error |e|", "de": "input 2: error rate |ė|"}
     with plt.rc_context(_STYLE):
         fig = _figure(plt, (10.0, 3.6))
         axes = fig.subplots(1, len(g.inputs), squeeze=False)[0]
@@ -163,7 +169,7 @@ def plot_input_mfs(gain=None):
             terms = [(t.label, t.kind, t.params) for t in var.terms]
             _draw_terms(ax, terms, var.universe)
             ax.set_xlabel(names.get(var.name, f"{var.name} (–)"))
-            ax.set_title(f"input {var.name!r}")
+            ax.set_title(titles.get(var.name, f"input {var.name!r}"))
         fig.suptitle("Input membership functions (both inputs, triangles)")
     return fig
 
@@ -224,7 +230,7 @@ def plot_output_mfs(params_before, params_after=None, *, labels=("hand-picked", 
                 Line2D([], [], color="k", label=labels[1]),
                 Line2D([], [], color="0.6", ls="--", label=labels[0]),
             ]
-            _legend_above(fig, handles, [h.get_label() for h in handles])
+            _figure_legend(fig, handles, [h.get_label() for h in handles])
         fig.suptitle("Output membership functions of the gain k")
     return fig
 
@@ -256,7 +262,7 @@ def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
     yl = f"{g.inputs[1].name}_n (–)".replace("de_n", "ė_n")
     kinds = ("3d", "heatmap") if kind == "both" else (kind,)
     with plt.rc_context(_STYLE):
-        fig = _figure(plt, (6.2 * len(kinds), 5.0))
+        fig = _figure(plt, (6.0 * len(kinds), 5.4))
         for i, what in enumerate(kinds):
             if what == "3d":
                 ax = fig.add_subplot(1, len(kinds), i + 1, projection="3d")
@@ -264,7 +270,8 @@ def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
                 ax.set_zlabel("k_f (1/s)")
                 # Looking from the (0, 0) corner shows the low-gain valley the tuning shapes.
                 ax.view_init(elev=28, azim=-130)
-                ax.set_box_aspect(None, zoom=0.88)  # keep the z label inside the figure
+                ax.set_box_aspect(None, zoom=0.95)  # keep the z label inside the figure
+                ax.set_title("surface")
             else:
                 ax = fig.add_subplot(1, len(kinds), i + 1)
                 mesh = ax.pcolormesh(x0, x1, km, cmap="viridis", shading="auto")
@@ -273,6 +280,7 @@ def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
                 fig.colorbar(mesh, ax=ax, label="k_f (1/s)")
                 ax.set_aspect("equal")
                 ax.grid(False)
+                ax.set_title("map with contour lines")
             ax.set_xlabel(xl)
             ax.set_ylabel(yl)
         fig.suptitle("Fuzzy control surface k_f(e_n, ė_n)  (k = k_fixed while |e| ≤ ke)")
@@ -308,6 +316,15 @@ def plot_convergence(opt_result, *, worst: bool = False):
             w = np.array([h["worst"] for h in hist], dtype=float)
             lines.append(ax.plot(gen, w, ":", color="0.5", label="population worst")[0])
         ax.set_yscale("log")
+        ax.xaxis.get_major_locator().set_params(integer=True)
+        span = [v for ln in lines for v in ln.get_ydata() if np.isfinite(v) and v > 0]
+        if span and max(span) < 10 * min(span):
+            # Under a decade the default labels read "4 x 10^1"; plain numbers are clearer.
+            from matplotlib.ticker import FuncFormatter
+
+            plain = FuncFormatter(lambda v, _: f"{v:.4g}")
+            ax.yaxis.set_major_formatter(plain)
+            ax.yaxis.set_minor_formatter(plain)
         ax.annotate(
             f"final best J = {best[-1]:.5g}",
             (gen[-1], best[-1]),
@@ -320,7 +337,7 @@ def plot_convergence(opt_result, *, worst: bool = False):
         settings = opt_result.get("settings", {}) if isinstance(opt_result, dict) else {}
         size = f"{settings['n_particles']} particles, " if "n_particles" in settings else ""
         ax.set_title(f"PSO convergence ({size}{len(hist)} generations)")
-        _legend_above(fig, lines, [ln.get_label() for ln in lines])
+        _figure_legend(fig, lines, [ln.get_label() for ln in lines])
     return fig
 
 
@@ -354,7 +371,8 @@ def plot_response(
     the reference ``r`` of the first result); ``estimates=True`` appends ``ω̂, θ̂, σ̂``.
     ``clip``: y-limits come from the runs that did not diverge only, so a diverging run
     (fixed gain in case 3) leaves the axes instead of flattening the others; its
-    divergence time is marked by a vertical dotted line in every panel and annotated.
+    divergence time is marked by a vertical dotted line in every panel, explained in the
+    legend.
     ``zoom`` (s): adds a right-hand column showing ``0 ≤ t ≤ zoom`` (the first transient).
     ``t_range`` (s): the time window of the main column (default: all samples).
     ``labels``: legend entries (default ``SimResult.label``). Returns the Figure.
@@ -398,14 +416,22 @@ def plot_response(
                 ax = axes[row, col]
                 attr, ylabel = PANELS[key]
                 if key == "y":
-                    ref = runs[0]
+                    # The longest run carries r over the whole window (a diverged one stops).
+                    ref = max(runs, key=lambda r: r.t.size)
                     (h,) = ax.plot(ref.t, ref.r, "--", color="k", lw=1.1, label="reference r")
                     handles.setdefault("reference r", h)
-                for r, name, color in zip(runs, names, colors, strict=True):
-                    (h,) = ax.plot(r.t, getattr(r, attr), color=color, label=name)
+                for j, (r, name, color) in enumerate(zip(runs, names, colors, strict=True)):
+                    # Earlier runs wider, so a run that coincides with a later one (both
+                    # gains give k = k_fixed once |e| <= ke) still shows as a coloured rim.
+                    lw = 2.6 - 1.2 * min(j, 1) if len(runs) > 1 else 1.5
+                    (h,) = ax.plot(r.t, getattr(r, attr), color=color, lw=lw, label=name)
                     handles.setdefault(name, h)
                     if r.diverged and r.t_diverged is not None:
-                        ax.axvline(r.t_diverged, color=color, ls=":", lw=1.3)
+                        # The line is explained in the legend rather than by a text box,
+                        # which would cover data somewhere in some panel.
+                        note = f"{name} diverges at t = {r.t_diverged:.3g} s (curve off-scale)"
+                        h = ax.axvline(r.t_diverged, color=color, ls=":", lw=1.6, label=note)
+                        handles.setdefault(note, h)
                 ax.set_xlim(t0, t1)
                 vis = []
                 for r in scale_runs:
@@ -422,27 +448,8 @@ def plot_response(
                     ax.set_title(f"{'full run' if col == 0 else 'zoom'}: {t0:g}–{t1:g} s")
                 if row == len(keys) - 1:
                     ax.set_xlabel("t (s)")
-            _annotate_divergence(axes[0, col], runs, names, colors, (t0, t1))
-        _legend_above(fig, list(handles.values()), list(handles))
+        _figure_legend(fig, list(handles.values()), list(handles))
         if title:
             fig.suptitle(title)
     return fig
 
-
-def _annotate_divergence(ax, runs, names, colors, window) -> None:
-    """Labels each divergence line visible in ``window`` (top panel only, to avoid clutter)."""
-    t0, t1 = window
-    for i, (r, name, color) in enumerate(zip(runs, names, colors, strict=True)):
-        if not (r.diverged and r.t_diverged is not None and t0 <= r.t_diverged <= t1):
-            continue
-        ax.annotate(
-            f"{name} diverges at t = {r.t_diverged:.3g} s (off-scale)",
-            xy=(r.t_diverged, 0.92 - 0.12 * i),
-            xycoords=("data", "axes fraction"),
-            xytext=(8, 0),
-            textcoords="offset points",
-            va="center",
-            color=color,
-            fontsize=9,
-            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color, "alpha": 0.85},
-        )

@@ -53,7 +53,8 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
 
     Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.
     Case 2: time-varying ``f`` with unmodeled dynamics ``(s − 1)/(s² + 3s + 2)``.
-    Case 3: case 2 with poles −84 ± 0.743j (RK4 step 2e-6 s; 1e-5 s elsewhere).
+    Case 3: case 2 with poles −84 ± 0.743j (RK4 step 2e-6 s, multirate macro step
+    2e-4 s; 1e-5 s and 1e-3 s elsewhere).
     All use ``A = [[0, 1], [0, 0]]``, ``b = [0, 1]``, ``c = [1, 0]``, ``W = 75/(s + 75)``,
     ``r = cos 0.5t``, Γ = 1e6, ``k = 20``.
     """
@@ -66,7 +67,8 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
         nonlinearity="paper1" if case == 1 else "paper2",
     )
     if not isinstance(integrator, Integrator):
-        integrator = Integrator(kind=integrator)
+        # The plant macro step scales with the poles (|p|·H ≈ 0.02).
+        integrator = Integrator(kind=integrator, macro_step=2e-4 if case == 3 else 1e-3)
     return Scenario(
         name=f"paper case {case}",
         plant=plant,

@@ -324,17 +324,18 @@ class Integrator:
     adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors`` passes;
     during the first ``startup_time`` s (default ``10/|Re p|``) and after a reference step,
     macro steps of ``startup_step`` s with ``startup_ratio`` and ``startup_correctors``.
-    Agrees with stiff-solver references to ~1e-7 in J on the paper cases at a fraction of
-    the cost (see docs/PERFORMANCE.md).
+    The plant's macro step must stay small against its fastest pole: ``|p|·macro_step``
+    about 0.02 (1e-3 s for poles −21, 2e-4 s for −84). Agrees with stiff-solver references
+    to ~1e-7 in J on the paper cases at a fraction of the cost (docs/PERFORMANCE.md).
     """
 
     kind: Literal["rk4", "multirate"] = "rk4"
     macro_step: float = 1e-3
-    ratio: float = 2.0
+    ratio: float = 2.5
     correctors: int = 1
     startup_step: float = 1e-4
     startup_ratio: float = 0.25
-    startup_correctors: int = 2
+    startup_correctors: int = 1
     startup_time: float | None = None
 
     def __post_init__(self) -> None:

@@ -160,6 +160,10 @@ impl FuzzySystem {
             method => {
                 let set = self.aggregated_set(&ws.levels);
                 defuzzify(&set, method, self.resolution, &mut ws.scratch)
+                    // Rules fired but the implied sets have (numerically) no area, e.g.
+                    // a zero-width term: answer the limit of the centroid as the sets
+                    // shrink, the level-weighted mean of their peaks.
+                    .or_else(|| peak_mean(&self.out_terms, &ws.levels, universe))
             }
         };
         (y, total)
@@ -275,6 +279,20 @@ impl FuzzySystem {
         }
         total
     }
+}
+
+/// Level-weighted mean of the peaks of the fired terms whose peak lies in the universe;
+/// `None` if there is none.
+fn peak_mean(terms: &[MembershipFn], levels: &[f64], universe: [f64; 2]) -> Option<f64> {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (mf, &w) in terms.iter().zip(levels) {
+        let p = mf.peak();
+        if w > 0.0 && p >= universe[0] && p <= universe[1] {
+            num += w * p;
+            den += w;
+        }
+    }
+    (den > 0.0).then(|| num / den)
 }
 
 #[cfg(test)]

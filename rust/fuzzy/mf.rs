@@ -47,10 +47,16 @@ impl MembershipFn {
     /// Checks the parameters: finite (a bad one is reported as `field[i]`, `i` its
     /// position in the parameter list), ordered, `sigma > 0`.
     pub fn validate(&self, field: &str) -> Result<()> {
+        self.validate_with(field, false)
+    }
+
+    /// Like [`MembershipFn::validate`]; with `allow_singleton` a triangle `l = c = h`
+    /// (a zero-width set, which adds no area to an aggregate) is accepted too.
+    pub(crate) fn validate_with(&self, field: &str, allow_singleton: bool) -> Result<()> {
         match *self {
             MembershipFn::Triangle { l, c, h } => {
                 check_all_finite(field, &[l, c, h])?;
-                if !(l <= c && c <= h && l < h) {
+                if !(l <= c && c <= h && (l < h || allow_singleton)) {
                     return Err(CoreError::invalid(
                         field,
                         format!("triangle [{l}, {c}, {h}] must satisfy l <= c <= h and l < h"),
@@ -251,6 +257,27 @@ impl Variable {
         universe: [f64; 2],
         terms: Vec<(String, MembershipFn)>,
     ) -> Result<Self> {
+        Self::build(field, name, universe, terms, false)
+    }
+
+    /// Like [`Variable::new_in`], also accepting zero-width triangles `l = c = h`: the
+    /// paper's box of output parameters contains the corner `VL_l = VL_c = 8`.
+    pub(crate) fn new_in_allowing_singletons(
+        field: &str,
+        name: impl Into<String>,
+        universe: [f64; 2],
+        terms: Vec<(String, MembershipFn)>,
+    ) -> Result<Self> {
+        Self::build(field, name, universe, terms, true)
+    }
+
+    fn build(
+        field: &str,
+        name: impl Into<String>,
+        universe: [f64; 2],
+        terms: Vec<(String, MembershipFn)>,
+        allow_singletons: bool,
+    ) -> Result<Self> {
         let ufield = format!("{field}.universe");
         check_all_finite(&ufield, &universe)?;
         if universe[0] >= universe[1] {
@@ -279,7 +306,7 @@ impl Variable {
                     format!("duplicate term label '{label}'"),
                 ));
             }
-            mf.validate(&format!("{field}.{label}"))?;
+            mf.validate_with(&format!("{field}.{label}"), allow_singletons)?;
         }
         Ok(Variable {
             name: name.into(),

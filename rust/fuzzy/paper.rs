@@ -127,7 +127,7 @@ pub fn paper_system_with_outputs(output_mfs: &[[f64; 3]; 5]) -> Result<FuzzySyst
         PAPER_INPUT_UNIVERSE,
         terms(&PAPER_INPUT_MFS),
     )?;
-    let output = Variable::new_in(
+    let output = Variable::new_in_allowing_singletons(
         "fuzzy.output",
         "u",
         PAPER_OUTPUT_UNIVERSE,
