@@ -136,7 +136,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// `u_ad` read from the filter state.
-    #[inline]
+    #[inline(always)]
     pub fn u_ad(&self, s: &[f64]) -> f64 {
         let l = &self.layout;
         self.model.l1.filter.output(&s[l.xi..l.xi + l.xi_len], 0.0)
@@ -152,7 +152,7 @@ impl<'a> ClosedLoop<'a> {
 
     /// The coupling signal the plant reads from the controller side: `ua` for a lag
     /// channel, `u_ad` otherwise.
-    #[inline]
+    #[inline(always)]
     pub fn coupling(&self, s: &[f64]) -> f64 {
         match self.layout.ua {
             Some(i) => s[i],

@@ -216,13 +216,14 @@ impl Multirate {
     }
 
     /// Classical RK4 on the slow block with the coupling given at `t, t+h/2, t+h`;
-    /// `s[..slow_end]` holds the start state and receives the result.
+    /// `s[..slow_end]` holds the start state and receives the result. The first stage is
+    /// the start rate, computed once per macro step.
     fn slow_rk4(&mut self, cl: &ClosedLoop<'_>, t: f64, h: f64, c: [f64; 3], s: &mut State) {
         let se = cl.layout.slow_end;
         let half = 0.5 * h;
-        let [k1, k2, k3, k4] = &mut self.k;
+        let [_, k2, k3, k4] = &mut self.k;
+        let k1 = &self.slow_rate_start;
         let tmp = &mut self.tmp;
-        cl.slow_rhs(t, s, c[0], k1);
         for i in 0..se {
             tmp[i] = s[i] + half * k1[i];
         }

@@ -116,10 +116,12 @@ pub fn simulate(
     loop {
         let t = i as f64 * tick;
         if fuzzy && i % timing.ticks_per_gain == 0 && i < timing.n_ticks {
-            // ė = ṙ − c ẋ from the model itself, at the update instant.
-            let sig = cl.eval(t, &s, &mut scratch);
-            let e = sig.r - model.plant.output(&s[..n]);
-            let de = sig.dr - dot(&model.plant.c[..n], &scratch[..n]);
+            // ė = ṙ − c ẋ from the model itself, at the update instant; ẋ is the plant
+            // (slow) half of the right-hand side.
+            cl.slow_rhs(t, &s, cl.coupling(&s), &mut scratch);
+            let (r, dr) = model.reference.eval(t);
+            let e = r - model.plant.output(&s[..n]);
+            let de = dr - dot(&model.plant.c[..n], &scratch[..n]);
             let d = sched.gain(e, de);
             cl.k = d.k;
             no_rule += d.no_rule as u64;

@@ -427,8 +427,8 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
         def to_dict(self) -> dict:
             return {"case": 1, "t_final": 8.0}
 
-    def paper_scenario(case: int) -> FakeScenario:
-        calls["scenario"].append(case)
+    def paper_scenario(case: int, integrator: str = "rk4") -> FakeScenario:
+        calls["scenario"].append((case, integrator))
         return FakeScenario()
 
     def cost_batch(scenario, params, workers=None):
@@ -454,7 +454,7 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
         monkeypatch.setattr(fuzzy_l1, name, mod, raising=False)
 
     res = optimize(n_particles=6, iters=3, rng=1, workers=2, progress=False)
-    assert calls["scenario"] == [1]
+    assert calls["scenario"] == [(1, "multirate")]
     assert calls["cost"] == [("FakeScenario", (6, 9), 2)] * 3
     assert res.problem == "paper" and res.gain == ("gain", tuple(res.x))
     assert res.output_mfs.shape == (5, 3) and isinstance(res.scenario, FakeScenario)
@@ -463,3 +463,21 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
     back = OptimizeResult.from_json(tmp_path / "r.json")
     assert "gain" not in back and back.gain == res.gain  # rebuilt lazily from x
     assert back.output_mfs.tobytes() == res.output_mfs.tobytes()
+
+
+def test_default_paper_problem_with_the_real_core(tmp_path: Path) -> None:
+    """The main job with no arguments but sizes: case 1, 8 s, multirate, tuned FuzzyGain."""
+    import fuzzy_l1
+
+    res = optimize(n_particles=4, iters=2, rng=3, progress=False)
+    assert res.problem == "paper" and res.nfev == 8 and res.nit == 2
+    assert res.scenario.integrator.kind == "multirate" and res.scenario.t_end == 8.0
+    assert isinstance(res.gain, fuzzy_l1.FuzzyGain)
+    assert np.all(res.x >= fuzzy_l1.PAPER_BOUNDS[:, 0]) and np.all(res.x <= fuzzy_l1.PAPER_BOUNDS[:, 1])
+    again = fuzzy_l1.cost_batch(res.scenario, res.x[None, :])[0]
+    assert again == res.fun
+    np.testing.assert_array_equal(res.output_mfs, fuzzy_l1.paper_output_mfs(res.x))
+    res.to_json(tmp_path / "r.json")
+    back = OptimizeResult.from_json(tmp_path / "r.json")
+    assert back.fun == res.fun and np.array_equal(back.x, res.x)
+    assert fuzzy_l1.simulate(res.scenario, back.gain).cost == res.fun

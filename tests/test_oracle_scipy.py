@@ -17,8 +17,16 @@ Measured discrepancies (Rust RK4 at its default dt vs the reference; 2-core mach
   all 801 samples, ω̂ 8.3e-6, u 5.4e-8 of peak (reference 16.5 s).
 - case 3, fuzzy gain, 1 s (dt = 2e-6): |ΔJ|/J = 4.9e-10, max|Δk| = 3.2e-10, ω̂ 7.7e-7
   (reference 11 s).
+- case 3, fuzzy gain, 8 s (slow): J 1.2e-8, k 4.1e-10, ω̂ 4.4e-6, u 1.0e-8 (reference 105 s).
+- fixed k = 20, 8 s (slow): case 1 J 2.3e-8 (SPEC §6 says ~3e-8), u 4.7e-7, ω̂ 5.4e-4;
+  case 2 J 8.0e-8, u 2.7e-7, ω̂ 4.5e-4 (reference 13 s / 19 s on an idle machine), i.e. the
+  re-adaptation of θ̂, σ̂ near t = π (u_ad crosses zero) is reproduced too.
 - case 3, fixed gain, up to 0.11 s (just before the blow-up): x and u to 3.4e-8 of peak;
-  the reference reaches |x|∞ = 1e6 at t = 0.119003 s, Rust flags it at 0.118998 s.
+  the reference reaches |x|∞ = 1e6 at t = 0.119003 s, Rust flags it at 0.118998 s (slow:
+  about 4–6 min, LSODA needs ~1.4e7 RHS calls near the blow-up).
+- FLC: FuzzyGain.evaluate vs the independent exact-centroid Mamdani here: 5.3e-15.
+
+The scheduled (fuzzy) references use reference_loop.mamdani_gain, not FuzzyGain.evaluate.
 """
 
 # ruff: noqa: E402  (imports follow the sys.path line that makes reference_loop importable)
@@ -367,7 +375,7 @@ def test_case3_fixed_gain_matches_reference_until_blow_up():
 @pytest.mark.slow
 def test_case3_fixed_gain_reference_divergence_time():
     """The reference crosses |x|∞ = 1e6 where Rust flags divergence (measured 0.119003 vs
-    0.118998 s). About 4 minutes: LSODA needs ~1.4e7 RHS calls near the blow-up."""
+    0.118998 s). About 4–6 minutes: LSODA needs ~1.4e7 RHS calls near the blow-up."""
     r = f.simulate(f.paper_scenario(3))
     t_ref = divergence_time(3, 0.3)
     assert t_ref is not None

@@ -112,8 +112,7 @@ def test_control_surface_rejects_unknown_kind():
 
 def test_convergence_log_scale_and_data():
     hist = [
-        {"generation": g, "best": 100.0 / g, "mean": 1e12 / g, "worst": 2e12}
-        for g in range(1, 6)
+        {"generation": g, "best": 100.0 / g, "mean": 1e12 / g, "worst": 2e12} for g in range(1, 6)
     ]
     res = fuzzy_l1.OptimizeResult(history=hist, settings={"n_particles": 7})
     fig = plotting.plot_convergence(res, worst=True)

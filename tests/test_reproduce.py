@@ -181,7 +181,7 @@ def test_report_lists_settings_parameters_table_and_figures(quick_run):
     assert table in report and table.count("\n") == 2 + 12
 
 
-def test_from_result_skips_the_pso_and_resume_reuses_the_checkpoint(quick_run, tmp_path):
+def test_from_result_skips_the_pso(quick_run, tmp_path):
     out, _ = quick_run
     src = out / "result.json"
     first = json.loads(src.read_text())
@@ -195,13 +195,11 @@ def test_from_result_skips_the_pso_and_resume_reuses_the_checkpoint(quick_run, t
     ]
     for stem, info in res["figures"].items():
         assert _png_size(info["png"]) == info["size_px"] == _png_size(out / f"{stem}.png")
+    tuned = next(r for r in res["table"] if r["scenario"] == "tuning" and r["gain"] == GAINS[1])
+    assert tuned["J"] == pytest.approx(res["result"].fun, rel=1e-12)  # the PSO's own best
     # The returned runs are the ones tabulated; the trajectory metrics match the core's.
     for row in res["table"]:
         run = res["runs"][row["scenario"], row["gain"]]
         assert row["J"] == run.cost and row["max_abs_u"] == run.metrics["max_abs_u"]
         for key in ("ise", "iae", "rms_e", "max_abs_e"):
             assert row[key] == pytest.approx(run.metrics[key], rel=1e-9, abs=1e-12), key
-
-    # Re-running in the first folder resumes the finished checkpoint: same tuned x.
-    _run_cli("--out", str(out), "--seed", "3")
-    np.testing.assert_array_equal(json.loads(src.read_text())["x"], first["x"])

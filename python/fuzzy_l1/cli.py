@@ -26,10 +26,16 @@ from .errors import FuzzyL1Error
 __all__ = ["main", "build_parser"]
 
 
-def _add_case(p: argparse.ArgumentParser) -> None:
+def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
     p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
     p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
-    p.add_argument("--dt", type=float, default=None, help="integration step in s")
+    p.add_argument("--dt", type=float, default=None, help="RK4 integration step in s")
+    p.add_argument(
+        "--integrator",
+        choices=("rk4", "multirate"),
+        default=integrator,
+        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,7 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--json", action="store_true", help="print the metrics as JSON")
 
     opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
-    _add_case(opt)
+    _add_case(opt, integrator="multirate")
     opt.add_argument("--particles", type=int, default=150)
     opt.add_argument("--iters", type=int, default=100)
     opt.add_argument("--seed", type=int, default=0)
@@ -74,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument(
         "--from",
         dest="from_result",
+        metavar="RESULT_JSON",
         type=Path,
         default=None,
         help="a result.json from 'fuzzy-l1 optimize' or an earlier run: skip the PSO",
@@ -87,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _scenario(args):
     from .presets import paper_scenario
 
-    sc = paper_scenario(args.case)
+    sc = paper_scenario(args.case, integrator=args.integrator)
     changes = {}
     if args.t_end is not None:
         changes["t_end"] = args.t_end

@@ -369,10 +369,10 @@ def plot_response(
 
     ``panels``: keys of :data:`PANELS` stacked top to bottom (the ``"y"`` panel also draws
     the reference ``r`` of the first result); ``estimates=True`` appends ``ω̂, θ̂, σ̂``.
-    ``clip``: y-limits come from the runs that did not diverge only, so a diverging run
-    (fixed gain in case 3) leaves the axes instead of flattening the others; its
-    divergence time is marked by a vertical dotted line in every panel, explained in the
-    legend.
+    ``clip``: y-limits (except of ``k``, bounded by design) come from the runs that did
+    not diverge only, so a diverging run (fixed gain in case 3) leaves the axes instead of
+    flattening the others; its divergence time is marked by a vertical dotted line in
+    every panel, explained in the legend.
     ``zoom`` (s): adds a right-hand column showing ``0 ≤ t ≤ zoom`` (the first transient).
     ``t_range`` (s): the time window of the main column (default: all samples).
     ``labels``: legend entries (default ``SimResult.label``). Returns the Figure.
@@ -434,7 +434,8 @@ def plot_response(
                         handles.setdefault(note, h)
                 ax.set_xlim(t0, t1)
                 vis = []
-                for r in scale_runs:
+                # k is bounded by design (k_fixed or the output universe): never clipped.
+                for r in runs if key == "k" else scale_runs:
                     m = (r.t >= t0) & (r.t <= t1)
                     vis.append(np.asarray(getattr(r, attr))[m])
                     if key == "y":
@@ -452,4 +453,3 @@ def plot_response(
         if title:
             fig.suptitle(title)
     return fig
-

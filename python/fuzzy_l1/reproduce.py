@@ -201,18 +201,18 @@ def _make_figures(out: Path, plan: _Plan, res, sims, progress) -> dict[str, dict
             plotting.plot_response(pair(k), p, zoom=plan.zooms[c], labels=labels, title=t)
         )
         if case < 3:
-            makers[f"fig_{key}_gain_error"] = lambda k=key, c=case, t=name: (
-                plotting.plot_response(
-                    pair(k), ("k", "e"), zoom=plan.zooms[c], labels=labels, title=t
-                )
+            makers[f"fig_{key}_gain_error"] = lambda k=key, c=case, t=name: plotting.plot_response(
+                pair(k), ("k", "e"), zoom=plan.zooms[c], labels=labels, title=t
             )
     figures = {}
     _say(progress, f"writing {len(FIGURES)} figures (PNG at {DPI} dpi, and PDF)")
     for stem in FIGURES:
         fig = makers[stem]()
         paths = {ext: out / f"{stem}.{ext}" for ext in ("png", "pdf")}
-        for ext, path in paths.items():
-            fig.savefig(path, dpi=DPI, format=ext)
+        fig.savefig(paths["png"], dpi=DPI, format="png")
+        # Keep the layout solved for the PNG: the PDF gets the same one, and faster.
+        fig.set_layout_engine("none")
+        fig.savefig(paths["pdf"], dpi=DPI, format="pdf")
         w, h = fig.get_size_inches()
         figures[stem] = {**paths, "size_px": (round(w * DPI), round(h * DPI))}
         plt.close(fig)  # pyplot keeps every open figure alive otherwise
@@ -266,7 +266,10 @@ def _claims_md(verdicts) -> str:
     def esc(text: str) -> str:
         return text.replace("|", "\\|")  # "max|u|" would end a Markdown table cell
 
-    rows = ["| claim | paper's statement | criterion | numbers | verdict |", "|---|---|---|---|---|"]
+    rows = [
+        "| claim | paper's statement | criterion | numbers | verdict |",
+        "|---|---|---|---|---|",
+    ]
     for key, v in verdicts.items():
         cells = (esc(v["claim"]), esc(v["criterion"]), esc(v["numbers"]))
         rows.append(f"| ({key}) | " + " | ".join(cells) + f" | **{v['verdict']}** |")

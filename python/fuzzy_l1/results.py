@@ -94,6 +94,12 @@ class OptimizeResult(dict):
         return sorted(set(super().__dir__()) | set(self.keys()))
 
     # ------------------------------------------------------------------ views
+    def plot(self, **kwargs: Any) -> Any:
+        """PSO convergence figure; see :func:`fuzzy_l1.plotting.plot_convergence`."""
+        from fuzzy_l1.plotting import plot_convergence
+
+        return plot_convergence(self, **kwargs)
+
     def history_array(self, key: str = "best") -> NDArray[np.float64]:
         """``(nit,)`` array of one history column (``"best"``, ``"mean"``, ``"worst"``,
         ``"inertia"``, ``"elapsed"`` or ``"generation"``)."""

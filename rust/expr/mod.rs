@@ -1,0 +1,248 @@
+//! Expression-defined signals: `f(x, z, t, u)`, the unmodeled drive `v(x, t)` and the
+//! reference `r(t)`, written in ordinary math syntax and compiled once to a flat tape.
+//!
+//! ```
+//! use fuzzy_l1::expr::{Context, Expr};
+//! let f = Expr::parse("2*x1^2 + 2*x2^2 + x1*sin(x1^2) + x2*cos(x2^2)", Context::Plant).unwrap();
+//! f.check_order(2, "plant.nonlinearity").unwrap();
+//! let v = f.eval(&[0.5, -1.0], 0.0, 0.0, 0.0);
+//! assert!((v - (0.5 + 2.0 + 0.5 * 0.25f64.sin() - 1f64.cos())).abs() < 1e-15);
+//! let r = Expr::parse("cos(0.5*t)", Context::Reference).unwrap();
+//! assert_eq!(r.derivative_t().unwrap().source(), "-sin(0.5*t)*0.5");
+//! ```
+//!
+//! Language: `+ - * / ^` (also `**`), unary minus, parentheses, numbers (`2`, `.5`,
+//! `1e-3`), the constant `pi`, the variables `x1 … xn`, `z` (alias `z1`), `t`, `u` as the
+//! [`Context`] allows, and `sin cos tan exp log sqrt abs tanh sign` (one argument),
+//! `min max` (two or more). See docs/EXPRESSIONS.md for semantics and the design choice.
+
+mod diff;
+mod lexer;
+mod parser;
+mod tape;
+
+use std::fmt;
+
+use crate::error::CoreError;
+
+pub use parser::{BinOp, Func, Node, Var};
+pub use tape::{Op, Tape};
+
+/// Which signal an expression defines, and so which variables it may read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Context {
+    /// The plant nonlinearity `f(x, z, t, u)`.
+    Plant,
+    /// The unmodeled block's input `v(x, t)`.
+    Drive,
+    /// The reference `r(t)` (or its rate).
+    Reference,
+}
+
+impl Context {
+    pub(crate) fn allows(self, v: Var) -> bool {
+        match self {
+            Context::Plant => true,
+            Context::Drive => matches!(v, Var::X(_) | Var::T),
+            Context::Reference => matches!(v, Var::T),
+        }
+    }
+
+    pub(crate) fn allowed(self) -> &'static str {
+        match self {
+            Context::Plant => "x1..xn, z, t, u",
+            Context::Drive => "x1..xn, t",
+            Context::Reference => "t",
+        }
+    }
+
+    pub(crate) fn what(self) -> &'static str {
+        match self {
+            Context::Plant => "the nonlinearity f(x, z, t, u)",
+            Context::Drive => "the drive v(x, t)",
+            Context::Reference => "a reference r(t)",
+        }
+    }
+}
+
+/// A compile error, with the byte offset of the offending character in `source`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExprError {
+    pub source: String,
+    pub pos: usize,
+    pub message: String,
+}
+
+impl ExprError {
+    pub(crate) fn new(source: &str, pos: usize, message: String) -> Self {
+        ExprError {
+            source: source.to_string(),
+            pos,
+            message,
+        }
+    }
+
+    /// 1-based character column of the error (what an editor shows).
+    pub fn column(&self) -> usize {
+        let pos = self.pos.min(self.source.len());
+        self.source[..pos].chars().count() + 1
+    }
+
+    /// As a core error about `field`.
+    pub fn into_core(self, field: &str) -> CoreError {
+        CoreError::Invalid {
+            field: field.to_string(),
+            reason: self.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} at column {} of {:?}",
+            self.message,
+            self.column(),
+            self.source
+        )
+    }
+}
+
+impl std::error::Error for ExprError {}
+
+/// A compiled expression. Cheap to evaluate, immutable, `Send + Sync`.
+#[derive(Debug, Clone)]
+pub struct Expr {
+    source: String,
+    context: Context,
+    tree: Node,
+    tape: Tape,
+    /// Each `xi` read, as (0-based index, byte offset), for [`Expr::check_order`].
+    x_uses: Vec<(usize, usize)>,
+}
+
+/// Two expressions are equal when they were compiled from the same text in the same
+/// context (the tape is a function of both).
+impl PartialEq for Expr {
+    fn eq(&self, other: &Self) -> bool {
+        self.source == other.source && self.context == other.context
+    }
+}
+
+fn reads(node: &Node, want: Var) -> bool {
+    match node {
+        Node::Var(v) => *v == want,
+        Node::Num(_) => false,
+        Node::Neg(a) | Node::Call(_, a) => reads(a, want),
+        Node::Bin(_, a, b) => reads(a, want) || reads(b, want),
+    }
+}
+
+impl Expr {
+    /// Parses and compiles `source` for `context`. Errors carry the position.
+    pub fn parse(source: &str, context: Context) -> Result<Expr, ExprError> {
+        let toks = lexer::tokenize(source)?;
+        let (tree, x_uses) = parser::parse(source, &toks, context)?;
+        Self::from_tree(source.to_string(), context, tree, x_uses)
+    }
+
+    fn from_tree(
+        source: String,
+        context: Context,
+        tree: Node,
+        x_uses: Vec<(usize, usize)>,
+    ) -> Result<Expr, ExprError> {
+        let tape = tape::compile(&tree).map_err(|depth| {
+            ExprError::new(
+                &source,
+                0,
+                format!(
+                    "needs an operand stack of {depth} (at most {}): split the expression \
+                     or remove brackets",
+                    tape::STACK
+                ),
+            )
+        })?;
+        Ok(Expr {
+            source,
+            context,
+            tree,
+            tape,
+            x_uses,
+        })
+    }
+
+    /// The text it was compiled from.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    pub fn context(&self) -> Context {
+        self.context
+    }
+
+    /// The syntax tree.
+    pub fn tree(&self) -> &Node {
+        &self.tree
+    }
+
+    /// The compiled tape (for inspection and benchmarks).
+    pub fn tape(&self) -> &Tape {
+        &self.tape
+    }
+
+    /// Whether the expression reads `z`.
+    pub fn uses_z(&self) -> bool {
+        reads(&self.tree, Var::Z)
+    }
+
+    /// Whether the expression reads `u`.
+    pub fn uses_u(&self) -> bool {
+        reads(&self.tree, Var::U)
+    }
+
+    /// Highest state index read, 1-based (0 if none).
+    pub fn max_state(&self) -> usize {
+        self.x_uses.iter().map(|&(i, _)| i + 1).max().unwrap_or(0)
+    }
+
+    /// Checks every `xi` is within the plant order `n`; the error points at the first
+    /// offending occurrence.
+    pub fn check_order(&self, n: usize, field: &str) -> crate::error::Result<()> {
+        match self.x_uses.iter().find(|&&(i, _)| i >= n) {
+            None => Ok(()),
+            Some(&(i, pos)) => Err(ExprError::new(
+                &self.source,
+                pos,
+                format!(
+                    "x{} is beyond the plant order n = {n} (allowed: x1..x{n})",
+                    i + 1
+                ),
+            )
+            .into_core(field)),
+        }
+    }
+
+    /// The exact derivative with respect to `t`, compiled (its source is the simplified
+    /// derivative printed in the same syntax).
+    pub fn derivative_t(&self) -> Result<Expr, ExprError> {
+        let d = diff::d_dt(&self.tree);
+        Self::from_tree(d.to_string(), self.context, d, Vec::new())
+    }
+
+    /// Evaluates at `(x, z, t, u)`. `x` must hold at least [`Expr::max_state`] entries.
+    #[inline]
+    pub fn eval(&self, x: &[f64], z: f64, t: f64, u: f64) -> f64 {
+        self.tape.eval(x, z, t, u)
+    }
+
+    /// Evaluates an expression of `t` alone.
+    #[inline]
+    pub fn eval_t(&self, t: f64) -> f64 {
+        self.tape.eval(&[], 0.0, t, 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests;
