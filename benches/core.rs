@@ -9,11 +9,20 @@ use fuzzy_l1::batch::{cost_batch, paper_schedules};
 use fuzzy_l1::closed_loop::{ClosedLoop, MAX_STATE};
 use fuzzy_l1::fuzzy::{paper_system, PAPER_REFERENCE_PARAMS};
 use fuzzy_l1::integrate::Rk4;
+use fuzzy_l1::model::IntegratorSpec;
+use fuzzy_l1::multirate::MultirateSettings;
 use fuzzy_l1::{simulate, GainSchedule, Model, ModelSpec};
 
 fn model(case: u32, t_end: f64) -> Model {
     let mut spec = ModelSpec::paper(case).expect("paper case");
     spec.t_end = t_end;
+    Model::new(&spec).expect("valid model")
+}
+
+fn multirate_model(case: u32, t_end: f64) -> Model {
+    let mut spec = ModelSpec::paper(case).expect("paper case");
+    spec.t_end = t_end;
+    spec.integrator = IntegratorSpec::Multirate(MultirateSettings::default());
     Model::new(&spec).expect("valid model")
 }
 
@@ -54,24 +63,28 @@ fn bench_step(c: &mut Criterion) {
 }
 
 fn bench_fitness(c: &mut Criterion) {
-    let m = model(1, 8.0);
     let fuzzy = GainSchedule::Fuzzy(Box::new(
         paper_system(&PAPER_REFERENCE_PARAMS).expect("FLC"),
     ));
     let mut g = c.benchmark_group("fitness_8s_case1");
     g.sample_size(10);
-    g.bench_function("fixed", |b| {
-        b.iter(|| black_box(simulate(&m, &GainSchedule::Fixed, false, None).expect("run")))
-    });
-    g.bench_function("fuzzy", |b| {
-        b.iter(|| black_box(simulate(&m, &fuzzy, false, None).expect("run")))
-    });
+    for (name, m) in [
+        ("rk4", model(1, 8.0)),
+        ("multirate", multirate_model(1, 8.0)),
+    ] {
+        g.bench_function(format!("{name}_fixed"), |b| {
+            b.iter(|| black_box(simulate(&m, &GainSchedule::Fixed, false, None).expect("run")))
+        });
+        g.bench_function(format!("{name}_fuzzy"), |b| {
+            b.iter(|| black_box(simulate(&m, &fuzzy, false, None).expect("run")))
+        });
+    }
     g.finish();
 }
 
 fn bench_batch(c: &mut Criterion) {
-    // 150 particles over a 1 s horizon keeps one iteration near a second.
-    let m = model(1, 1.0);
+    // The paper's population on its 8 s scenario with the multirate integrator.
+    let m = multirate_model(1, 8.0);
     let rows: Vec<[f64; 9]> = (0..150)
         .map(|i| {
             let mut p = PAPER_REFERENCE_PARAMS;
@@ -81,7 +94,7 @@ fn bench_batch(c: &mut Criterion) {
         .collect();
     let gains = paper_schedules(&rows).expect("rows");
     let cancel = AtomicBool::new(false);
-    let mut g = c.benchmark_group("batch_150_case1_1s");
+    let mut g = c.benchmark_group("batch_150_case1_8s_multirate");
     g.sample_size(10);
     g.bench_function("all_threads", |b| {
         b.iter(|| black_box(cost_batch(&m, &gains, &cancel).expect("batch")))

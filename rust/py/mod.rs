@@ -7,6 +7,7 @@
 
 mod convert;
 mod errors;
+mod expr;
 mod fuzzy;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -116,7 +117,19 @@ fn run_interruptible<T: Send>(
     let slot: (Mutex<Option<Result<T, CoreError>>>, Condvar) = (Mutex::new(None), Condvar::new());
     std::thread::scope(|scope| {
         scope.spawn(|| {
-            let out = work(&cancel);
+            // A bug must surface as an exception, never abort the interpreter.
+            let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&cancel)))
+                .unwrap_or_else(|panic| {
+                    let what = panic
+                        .downcast_ref::<&str>()
+                        .map(|s| s.to_string())
+                        .or_else(|| panic.downcast_ref::<String>().cloned())
+                        .unwrap_or_else(|| "unknown panic".to_string());
+                    Err(CoreError::invalid(
+                        "internal",
+                        format!("core failure: {what}"),
+                    ))
+                });
             *slot.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
             slot.1.notify_all();
         });
@@ -294,6 +307,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cost_batch, m)?)?;
     m.add_function(wrap_pyfunction!(cost, m)?)?;
     m.add_function(wrap_pyfunction!(project, m)?)?;
+    m.add_function(wrap_pyfunction!(expr::expr_eval, m)?)?;
+    m.add_function(wrap_pyfunction!(expr::expr_rate, m)?)?;
+    m.add_function(wrap_pyfunction!(expr::reference_eval, m)?)?;
     let f = wrap_pyfunction!(py_paper_output_mfs, m)?;
     m.add("paper_output_mfs", f)?;
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
