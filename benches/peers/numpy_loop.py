@@ -71,9 +71,7 @@ def make_rhs(pc: PaperCase) -> Callable[[float, np.ndarray, float], np.ndarray]:
         def rhs(t, s, k):
             x1, x2, ua, xh1, xh2, om, th, sg, uad = s.tolist()
             f = 2 * x1 * x1 + 2 * x2 * x2 + x1 * sin(x1 * x1) + x2 * cos(x2 * x2)
-            return np.array(
-                (x2, ua + f, *controller(t, x1, x2, ua, xh1, xh2, om, th, sg, uad, k))
-            )
+            return np.array((x2, ua + f, *controller(t, x1, x2, ua, xh1, xh2, om, th, sg, uad, k)))
 
     else:
 
