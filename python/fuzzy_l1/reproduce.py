@@ -96,7 +96,11 @@ def _tuning_scenario_of(res, default_t_end: float):
         return paper_scenario(1, t_end=default_t_end), "result has no scenario; assumed case 1"
     name = str(stored.get("name", ""))
     case = int(name[-1]) if name.startswith("paper case ") and name[-1] in "123" else 1
-    sc = paper_scenario(case, t_end=float(stored.get("t_end", default_t_end)))
+    integrator = stored.get("integrator", {})
+    kind = integrator.get("kind", "rk4") if isinstance(integrator, dict) else "rk4"
+    sc = paper_scenario(
+        case, t_end=float(stored.get("t_end", default_t_end)), integrator=str(kind)
+    )
     diffs = _differences(_normalised(stored), _normalised(sc.to_dict()))
     if diffs:
         return sc, (
@@ -128,7 +132,8 @@ def _tune(out: Path, plan: _Plan, from_result, seed, workers, progress):
         sc, warning = _tuning_scenario_of(res, plan.tune_t_end)
         _say(progress, f"loaded the tuning result {from_result} (J = {res.fun:.6g})")
         return res, sc, f"loaded from `{Path(from_result).name}`", warning
-    sc = paper_scenario(1)
+    # Tuned like optimize()'s default: the multirate integrator (J within ~1e-8 of RK4).
+    sc = paper_scenario(1, integrator="multirate")
     if plan.tune_t_end != sc.t_end:
         sc = dataclasses.replace(sc, t_end=plan.tune_t_end)
     _say(progress, f"PSO: {plan.n_particles} particles x {plan.iters} generations on {sc.name}")
