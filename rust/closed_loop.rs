@@ -187,7 +187,8 @@ impl<'a> ClosedLoop<'a> {
             }
             None => 0.0,
         };
-        let drive = w_in + plant.nonlinearity.eval(x, z, t);
+        // `f` may read the input the plant actually receives, `w_in` = W{u} (its `u`).
+        let drive = w_in + plant.nonlinearity.eval(x, z, t, w_in);
         for i in 0..N {
             ds[i] = dot(&plant.a[i][..N], x) + plant.b[i] * drive;
         }

@@ -22,6 +22,7 @@ pub mod batch;
 pub mod closed_loop;
 pub mod design;
 pub mod error;
+pub mod expr;
 pub mod fuzzy;
 pub mod integrate;
 pub mod l1;

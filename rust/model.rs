@@ -433,6 +433,7 @@ impl Model {
     pub fn new(spec: &ModelSpec) -> Result<Self> {
         validate_schedule(&spec.schedule)?;
         spec.reference.validate()?;
+        spec.reference.check_covers(spec.t_end)?;
         for (field, v) in [("gamma1", spec.gamma1), ("gamma2", spec.gamma2)] {
             check_finite(field, v)?;
             if v < 0.0 {

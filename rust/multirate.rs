@@ -345,7 +345,11 @@ mod tests {
     #[test]
     fn agrees_with_fine_rk4_and_converges() {
         let fuzzy = GainSchedule::Fuzzy(Box::new(paper_system(&PAPER_REFERENCE_PARAMS).unwrap()));
-        for (case, g) in [(1, &GainSchedule::Fixed), (2, &GainSchedule::Fixed), (1, &fuzzy)] {
+        for (case, g) in [
+            (1, &GainSchedule::Fixed),
+            (2, &GainSchedule::Fixed),
+            (1, &fuzzy),
+        ] {
             let reference = cost(case, 1.0, IntegratorSpec::Rk4, 2.5e-6, g);
             let errs: Vec<f64> = [4.0, 2.0, 1.0]
                 .iter()
@@ -363,7 +367,13 @@ mod tests {
     fn flags_case3_fixed_gain_as_diverging() {
         let mut spec = ModelSpec::paper(3).unwrap();
         spec.integrator = settings(0.2);
-        let out = simulate(&Model::new(&spec).unwrap(), &GainSchedule::Fixed, false, None).unwrap();
+        let out = simulate(
+            &Model::new(&spec).unwrap(),
+            &GainSchedule::Fixed,
+            false,
+            None,
+        )
+        .unwrap();
         let t = out.t_diverged.expect("diverges");
         assert!(out.diverged && t > 0.05 && t < 0.2, "t_div = {t}");
         assert!(out.metrics.cost.is_finite());

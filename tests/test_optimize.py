@@ -473,7 +473,9 @@ def test_default_paper_problem_with_the_real_core(tmp_path: Path) -> None:
     assert res.problem == "paper" and res.nfev == 8 and res.nit == 2
     assert res.scenario.integrator.kind == "multirate" and res.scenario.t_end == 8.0
     assert isinstance(res.gain, fuzzy_l1.FuzzyGain)
-    assert np.all(res.x >= fuzzy_l1.PAPER_BOUNDS[:, 0]) and np.all(res.x <= fuzzy_l1.PAPER_BOUNDS[:, 1])
+    assert np.all(res.x >= fuzzy_l1.PAPER_BOUNDS[:, 0]) and np.all(
+        res.x <= fuzzy_l1.PAPER_BOUNDS[:, 1]
+    )
     again = fuzzy_l1.cost_batch(res.scenario, res.x[None, :])[0]
     assert again == res.fun
     np.testing.assert_array_equal(res.output_mfs, fuzzy_l1.paper_output_mfs(res.x))

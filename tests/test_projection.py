@@ -49,7 +49,8 @@ def test_between_sets_update_is_scaled_not_flipped(centre, half, eps, frac, side
     out = _core.project(centre - half, centre + half, eps, p, y)
     # Outward updates shrink towards zero but keep their sign; inward ones are untouched.
     if y * side > 0:
-        assert 0.0 <= out / y <= 1.0 + 1e-12
+        # On the outer boundary itself (frac = 1) g = 1 up to rounding: out ≈ 0.
+        assert -1e-9 <= out / y <= 1.0 + 1e-12
     else:
         assert out == y
 

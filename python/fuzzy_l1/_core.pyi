@@ -62,3 +62,23 @@ def cost_batch(
 def cost(model: Model, system: FuzzySystem | None = None) -> float: ...
 def project(lower: float, upper: float, eps: float, p: float, y: float) -> float: ...
 def paper_output_mfs(params: list[float]) -> list[list[float]]: ...
+def expr_eval(
+    source: str,
+    context: str,
+    x: NDArray[np.float64],
+    z: NDArray[np.float64],
+    t: NDArray[np.float64],
+    u: NDArray[np.float64],
+    field: str = "expr",
+) -> NDArray[np.float64]:
+    """Compiles ``source`` for ``context`` (plant | drive | reference) against a plant of
+    order ``x.shape[1]`` and evaluates it at each row of ``x`` (m, n), ``z``, ``t``, ``u``
+    (m,). Errors name ``field`` and the column."""
+
+def expr_rate(source: str, field: str = "reference.expr") -> str:
+    """The exact ``d/dt`` of a reference expression, as text."""
+
+def reference_eval(
+    spec: dict[str, Any], t: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""

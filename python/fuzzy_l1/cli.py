@@ -9,6 +9,14 @@ Examples::
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
+
+Your own plant (scenario files, docs/SCENARIO_FILES.md):
+
+    fuzzy-l1 init my_plant                         # the paper's cases as files to edit
+    fuzzy-l1 show my_plant/paper_case1.toml        # resolved model: km, Am, P, kg, poles
+    fuzzy-l1 simulate my_plant/paper_case1.toml --gain fuzzy --plot
+    fuzzy-l1 simulate plant.toml --gain run1/result.json --json
+    fuzzy-l1 optimize plant.toml --iters 20 --out run1   # the file's [pso], overridden
 """
 
 from __future__ import annotations
@@ -27,15 +35,24 @@ __all__ = ["main", "build_parser"]
 
 
 def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        type=Path,
+        default=None,
+        help="a scenario file (TOML, see 'fuzzy-l1 init'); without it, --case is used",
+    )
     p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
     p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
     p.add_argument("--dt", type=float, default=None, help="RK4 integration step in s")
     p.add_argument(
         "--integrator",
         choices=("rk4", "multirate"),
-        default=integrator,
-        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}",
+        default=None,
+        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}, "
+        "or the file's",
     )
+    p.set_defaults(default_integrator=integrator)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,22 +72,34 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--gain",
         default="fixed",
-        help="'fixed' (k = 20), 'fuzzy' (hand-picked output MFs), or a result.json "
-        "from 'fuzzy-l1 optimize'",
+        help="'fixed' (k = 20), 'fuzzy' (the file's [fuzzy], else the hand-picked output "
+        "MFs), or a result.json from 'fuzzy-l1 optimize'",
     )
     sim.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    sim.add_argument(
+        "--plot",
+        nargs="?",
+        const="response.png",
+        default=None,
+        metavar="PNG",
+        help="save the response figure (default name response.png; needs matplotlib)",
+    )
 
     opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
     _add_case(opt, integrator="multirate")
-    opt.add_argument("--particles", type=int, default=150)
-    opt.add_argument("--iters", type=int, default=100)
-    opt.add_argument("--seed", type=int, default=0)
+    opt.add_argument("--particles", type=int, default=None, help="default 150 or the file's")
+    opt.add_argument("--iters", type=int, default=None, help="default 100 or the file's")
+    opt.add_argument("--seed", type=int, default=None, help="default 0 or the file's")
     opt.add_argument("--workers", type=int, default=None, help="threads for the fitness")
     opt.add_argument("--checkpoint", type=Path, default=None)
     opt.add_argument("--resume", action="store_true")
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+
+    ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
+    ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
+    ini.add_argument("--force", action="store_true", help="overwrite existing files")
 
     rep = sub.add_parser(
         "reproduce", help="regenerate the paper's figures, metrics table and report"
@@ -88,13 +117,20 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--seed", type=int, default=0)
     rep.add_argument("--workers", type=int, default=None, help="threads (default: all)")
     rep.add_argument("--no-progress", action="store_true")
+    from .cli_files import add_examples
+
+    add_examples(parser)
     return parser
 
 
 def _scenario(args):
     from .presets import paper_scenario
 
-    sc = paper_scenario(args.case, integrator=args.integrator)
+    if args.scenario is not None:
+        from .cli_files import experiment_of
+
+        return experiment_of(args).scenario
+    sc = paper_scenario(args.case, integrator=args.integrator or args.default_integrator)
     changes = {}
     if args.t_end is not None:
         changes["t_end"] = args.t_end
@@ -129,6 +165,10 @@ def _cmd_show(args) -> int:
         print(f"{key} =\n{d[key]}")
     print(f"kg = {d['kg']:.9g}")
     print("poles of Am = " + ", ".join(f"{p.real:.6g}{p.imag:+.6g}j" for p in d["poles"]))
+    if args.scenario is not None:
+        from .cli_files import experiment_of, show_file
+
+        show_file(experiment_of(args))
     return 0
 
 
@@ -136,7 +176,12 @@ def _cmd_simulate(args) -> int:
     from .simulation import simulate
 
     sc = _scenario(args)
-    res = simulate(sc, _gain(args.gain))
+    if args.scenario is not None:
+        from .cli_files import experiment_of, gain_of
+
+        res = simulate(sc, gain_of(args.gain, experiment_of(args)))
+    else:
+        res = simulate(sc, _gain(args.gain))
     report = {
         "scenario": sc.name,
         "gain": res.label,
@@ -151,6 +196,9 @@ def _cmd_simulate(args) -> int:
         width = max(len(k) for k in report)
         for k, v in report.items():
             print(f"{k:<{width}}  {_fmt(v)}")
+    if args.plot:
+        res.plot().savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
 
@@ -164,20 +212,34 @@ def _cmd_optimize(args) -> int:
         from dask.distributed import Client
 
         executor = Client(args.scheduler)
-    res = optimize(
-        sc,
-        n_particles=args.particles,
-        iters=args.iters,
-        rng=args.seed,
+    common = dict(
         workers=args.workers,
         executor=executor,
         checkpoint=args.checkpoint,
         resume=args.resume,
         progress=not args.no_progress,
     )
+    if args.scenario is not None:
+        from .cli_files import experiment_of, pso_overrides
+
+        exp = experiment_of(args)
+        res = exp.optimize(**pso_overrides(args), **common)
+    else:
+        res = optimize(
+            sc,
+            n_particles=150 if args.particles is None else args.particles,
+            iters=100 if args.iters is None else args.iters,
+            rng=0 if args.seed is None else args.seed,
+            **common,
+        )
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "result.json"
+    res["versions"] = _versions()
     res.to_json(path)
+    if args.scenario is not None:
+        tuned = args.out / "tuned.toml"
+        exp.with_params(res.x).to_toml(tuned)
+        print(f"wrote {tuned} (the experiment with the tuned output MFs)")
     fixed = simulate(sc)
     print(res)
     print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
@@ -202,11 +264,27 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _cmd_init(args) -> int:
+    from .cli_files import cmd_init
+
+    return cmd_init(args)
+
+
+def _versions() -> dict:
+    """Versions that produced a result, for the record in result.json."""
+    import platform
+
+    from . import __version__
+
+    return {"fuzzy_l1": __version__, "numpy": np.__version__, "python": platform.python_version()}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the process exit status."""
     args = build_parser().parse_args(argv)
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
+    handlers["init"] = _cmd_init
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -16,6 +16,7 @@ __all__ = [
     "ShapeError",
     "DesignError",
     "CheckpointError",
+    "ScenarioFileError",
 ]
 
 
@@ -54,3 +55,16 @@ class DesignError(ConfigError):
 
 class CheckpointError(FuzzyL1Error, ValueError):
     """A checkpoint file is corrupt or does not match the requested run."""
+
+
+class ScenarioFileError(ConfigError):
+    """A scenario file cannot be read: TOML syntax, an unknown or misplaced key, a value
+    of the wrong type, a missing section. ``path`` is the file; ``field`` the dotted key.
+
+    (Errors found when the scenario is validated keep their own class, e.g.
+    :class:`DesignError`, and also carry ``path``; their message starts with the file.)
+    """
+
+    def __init__(self, message: str, field: str | None = None, path: str | None = None):
+        super().__init__(message, field)
+        self.path = path

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+from importlib import resources
+from pathlib import Path
+
 import numpy as np
 
 from . import _core
@@ -12,6 +17,7 @@ __all__ = [
     "PAPER_BOUNDS",
     "PAPER_PARAM_NAMES",
     "PAPER_REFERENCE_PARAMS",
+    "paper_case_path",
     "paper_output_mfs",
     "paper_scenario",
 ]
@@ -48,6 +54,10 @@ def paper_output_mfs(params) -> np.ndarray:
 def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Scenario:
     """The paper's test case 1, 2 or 3 (SPEC §1) with horizon ``t_end`` (s).
 
+    Read from the scenario file shipped with the package,
+    ``fuzzy_l1/data/paper_case{case}.toml`` (see :func:`paper_case_path`; ``fuzzy-l1 init``
+    copies them out as starting points).
+
     ``integrator``: ``"rk4"`` (the reference, fixed step ``dt``), ``"multirate"`` (the
     fast scheme with its default settings), or an :class:`Integrator`.
 
@@ -60,19 +70,50 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
     """
     if isinstance(case, bool) or case not in (1, 2, 3):
         raise OutOfRangeError(f"case: {case!r} is not one of 1, 2, 3", field="case")
+    base = _paper_file_scenario(case)
+    if not isinstance(integrator, Integrator):
+        integrator = _paper_integrator(case, integrator)
+    return dataclasses.replace(base, t_end=t_end, integrator=integrator)
+
+
+def _paper_integrator(case: int, kind) -> Integrator:
+    if kind == "rk4":
+        return Integrator(kind="rk4")
+    # The plant macro step scales with the poles (|p|·H ≈ 0.02).
+    return Integrator(kind=kind, macro_step=2e-4 if case == 3 else 1e-3)
+
+
+def paper_case_path(case: int) -> Path:
+    """Path of the shipped scenario file of paper case ``case`` (inside the package)."""
+    if isinstance(case, bool) or case not in (1, 2, 3):
+        raise OutOfRangeError(f"case: {case!r} is not one of 1, 2, 3", field="case")
+    return Path(str(resources.files("fuzzy_l1") / "data" / f"paper_case{case}.toml"))
+
+
+@functools.lru_cache(maxsize=3)
+def _paper_file_scenario(case: int) -> Scenario:
+    # Scenarios are immutable, so one parsed copy per case serves every call.
+    return Scenario.from_toml(paper_case_path(case))
+
+
+def paper_experiment_from_code(case: int):
+    """The paper case built directly from SPEC §1 (not from the shipped file), with the
+    paper's fuzzy controller and PSO settings: what the shipped files must contain
+    (a test checks they do; also regenerates them)."""
+    from .experiment import Experiment, PsoSettings
+    from .fuzzy_spec import FuzzySpec
+
     re = -84.0 if case == 3 else -21.0
     plant = Plant(
         poles=(complex(re, 0.743), complex(re, -0.743)),
         unmodeled=None if case == 1 else Unmodeled(),
         nonlinearity="paper1" if case == 1 else "paper2",
     )
-    if not isinstance(integrator, Integrator):
-        # The plant macro step scales with the poles (|p|·H ≈ 0.02).
-        integrator = Integrator(kind=integrator, macro_step=2e-4 if case == 3 else 1e-3)
-    return Scenario(
+    sc = Scenario(
         name=f"paper case {case}",
         plant=plant,
-        t_end=t_end,
+        t_end=8.0,
         dt=2e-6 if case == 3 else 1e-5,
-        integrator=integrator,
+        integrator=Integrator(kind="rk4"),
     )
+    return Experiment(sc, FuzzySpec.paper(), PsoSettings())

@@ -98,9 +98,7 @@ def _tuning_scenario_of(res, default_t_end: float):
     case = int(name[-1]) if name.startswith("paper case ") and name[-1] in "123" else 1
     integrator = stored.get("integrator", {})
     kind = integrator.get("kind", "rk4") if isinstance(integrator, dict) else "rk4"
-    sc = paper_scenario(
-        case, t_end=float(stored.get("t_end", default_t_end)), integrator=str(kind)
-    )
+    sc = paper_scenario(case, t_end=float(stored.get("t_end", default_t_end)), integrator=str(kind))
     diffs = _differences(_normalised(stored), _normalised(sc.to_dict()))
     if diffs:
         return sc, (

@@ -4,6 +4,12 @@ A :class:`Scenario` is checked when it is built: the Python side normalises shap
 types, then the Rust core designs the controller (``km``, ``P``, ``kg``) and rejects
 anything it cannot run, so an invalid scenario never exists. ``dataclasses.replace``
 works on every class here and re-validates.
+
+Signals can be written as expressions (docs/EXPRESSIONS.md): a ``Plant.nonlinearity`` or
+``Unmodeled.drive`` string that is not a built-in name, and ``Reference(kind="expr")``.
+They are compiled once by the core when the scenario is built. Scenarios are read from and
+written to TOML files with :meth:`Scenario.from_toml` / :meth:`Scenario.to_toml`
+(docs/SCENARIO_FILES.md).
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .errors import ConfigError, ShapeError
+from .reference import Reference
 
 __all__ = [
     "InputChannel",
@@ -65,6 +72,33 @@ def _normalise_numbers(obj: Any, prefix: str, names: tuple[str, ...]) -> None:
         _set(obj, name, _number(getattr(obj, name), f"{prefix}{name}"))
 
 
+#: Built-in names of ``Plant.nonlinearity``; any other string is an expression.
+NONLINEARITY_KINDS = ("paper1", "paper2", "zero", "linear")
+#: Built-in names of ``Unmodeled.drive``; any other string is an expression.
+DRIVE_KINDS = ("paper2", "linear")
+
+
+def _check_signal(value: Any, field_name: str, builtins: tuple[str, ...]) -> None:
+    """A built-in name or a non-empty expression string (compiled later, by the core)."""
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(
+            f"{field_name}: expected one of {', '.join(builtins)} or an expression string, "
+            f"got {value!r}",
+            field=field_name,
+        )
+
+
+def _signal_core(value: str, builtins: tuple[str, ...]) -> dict:
+    if value in builtins:
+        return {"kind": value}
+    return {"kind": "expr", "expr": value}
+
+
+def is_expression(value: str, builtins: tuple[str, ...]) -> bool:
+    """Whether a nonlinearity / drive string is an expression rather than a built-in."""
+    return value not in builtins
+
+
 @dataclass(frozen=True)
 class InputChannel:
     """The unknown input channel ``W{u}``.
@@ -94,12 +128,13 @@ class Unmodeled:
     """Unmodeled dynamics ``z(s) = N(s)/D(s) v(s)`` (coefficients highest power first).
 
     ``drive`` picks ``v(x, t)``: ``"paper2"`` = ``x1 sin(0.2 t) + x2``; ``"linear"`` =
-    ``drive_weights · x``.
+    ``drive_weights · x``; any other string is an expression of ``x1..xn`` and ``t``
+    (``"x1*sin(0.2*t) + x2"``).
     """
 
     num: tuple = (1.0, -1.0)
     den: tuple = (1.0, 3.0, 2.0)
-    drive: Literal["paper2", "linear"] = "paper2"
+    drive: str = "paper2"
     drive_weights: tuple | None = None
 
     def __post_init__(self) -> None:
@@ -111,11 +146,7 @@ class Unmodeled:
                 "drive_weights",
                 _floats(self.drive_weights, "plant.unmodeled.drive_weights", 1),
             )
-        if self.drive not in ("paper2", "linear"):
-            raise ConfigError(
-                f"plant.unmodeled.drive: {self.drive!r} is not one of paper2, linear",
-                field="plant.unmodeled.drive",
-            )
+        _check_signal(self.drive, "plant.unmodeled.drive", DRIVE_KINDS)
         if self.drive == "linear" and self.drive_weights is None:
             raise ConfigError(
                 "plant.unmodeled.drive_weights: required when drive = 'linear'",
@@ -123,7 +154,7 @@ class Unmodeled:
             )
 
     def to_core(self) -> dict:
-        drive: dict = {"kind": self.drive}
+        drive = _signal_core(self.drive, DRIVE_KINDS)
         if self.drive == "linear":
             drive["weights"] = list(self.drive_weights or ())
         return {"num": list(self.num), "den": list(self.den), "drive": drive}
@@ -135,7 +166,10 @@ class Plant:
 
     Give exactly one of ``poles`` (desired eigenvalues of ``Am = A − b kmᵀ``, complex
     numbers in conjugate pairs, rad/s) or ``km``. ``nonlinearity`` is ``"paper1"``,
-    ``"paper2"``, ``"zero"`` or ``"linear"`` (then ``nonlinearity_weights`` · x).
+    ``"paper2"``, ``"zero"``, ``"linear"`` (then ``nonlinearity_weights`` · x), or any
+    other string, read as an expression of ``x1..xn``, ``z``, ``t`` and ``u``
+    (``"2*x1^2 + x2*cos(x2^2)"``); there ``u`` is the input the plant actually receives,
+    ``W{u}`` (the lag state for a lag channel).
     """
 
     A: tuple = ((0.0, 1.0), (0.0, 0.0))
@@ -145,7 +179,7 @@ class Plant:
     km: tuple | None = None
     input_channel: InputChannel = field(default_factory=InputChannel)
     unmodeled: Unmodeled | None = None
-    nonlinearity: Literal["paper1", "paper2", "zero", "linear"] = "paper1"
+    nonlinearity: str = "paper1"
     nonlinearity_weights: tuple | None = None
 
     def __post_init__(self) -> None:
@@ -170,12 +204,7 @@ class Plant:
                 "nonlinearity_weights",
                 _floats(self.nonlinearity_weights, "plant.nonlinearity_weights", 1),
             )
-        if self.nonlinearity not in ("paper1", "paper2", "zero", "linear"):
-            raise ConfigError(
-                f"plant.nonlinearity: {self.nonlinearity!r} is not one of "
-                "paper1, paper2, zero, linear",
-                field="plant.nonlinearity",
-            )
+        _check_signal(self.nonlinearity, "plant.nonlinearity", NONLINEARITY_KINDS)
         if self.nonlinearity == "linear" and self.nonlinearity_weights is None:
             raise ConfigError(
                 "plant.nonlinearity_weights: required when nonlinearity = 'linear'",
@@ -194,7 +223,7 @@ class Plant:
         return len(self.b)
 
     def to_core(self) -> dict:
-        nl: dict = {"kind": self.nonlinearity}
+        nl = _signal_core(self.nonlinearity, NONLINEARITY_KINDS)
         if self.nonlinearity == "linear":
             nl["weights"] = list(self.nonlinearity_weights or ())
         return {
@@ -276,43 +305,6 @@ class GainScheduleSettings:
 
     def to_core(self) -> dict:
         return dataclasses.asdict(self)
-
-
-@dataclass(frozen=True)
-class Reference:
-    """Reference ``r(t)``.
-
-    ``kind="cosine"``: ``offset + amplitude·cos(omega·t + phase)`` (omega rad/s);
-    ``kind="step"``: ``value`` from ``start`` s on.
-    """
-
-    kind: Literal["cosine", "step"] = "cosine"
-    amplitude: float = 1.0
-    omega: float = 0.5
-    phase: float = 0.0
-    offset: float = 0.0
-    value: float = 1.0
-    start: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.kind not in ("cosine", "step"):
-            raise ConfigError(
-                f"reference.kind: {self.kind!r} is not one of cosine, step",
-                field="reference.kind",
-            )
-        _normalise_numbers(
-            self, "reference.", ("amplitude", "omega", "phase", "offset", "value", "start")
-        )
-
-    def to_core(self) -> dict:
-        return dataclasses.asdict(self)
-
-    def __call__(self, t: Any) -> np.ndarray:
-        """``r(t)`` for an array of times (s)."""
-        t = np.asarray(t, dtype=float)
-        if self.kind == "cosine":
-            return self.offset + self.amplitude * np.cos(self.omega * t + self.phase)
-        return np.where(t >= self.start, self.value, 0.0)
 
 
 @dataclass(frozen=True)
@@ -433,6 +425,22 @@ class Scenario:
         d = self.to_core()
         d["name"] = self.name
         return d
+
+    @classmethod
+    def from_toml(cls, path) -> Scenario:
+        """Reads the scenario of an experiment file (its ``[fuzzy]`` and ``[pso]``
+        sections, if any, are checked too: see :func:`fuzzy_l1.load_experiment`). Errors
+        name the file and the key."""
+        from .experiment import Experiment
+
+        return Experiment.from_toml(path).scenario
+
+    def to_toml(self, path=None) -> str:
+        """The scenario as TOML text, written to ``path`` when given;
+        ``Scenario.from_toml`` of it gives an equal scenario."""
+        from .experiment import Experiment
+
+        return Experiment(self).to_toml(path)
 
     def describe(self) -> dict:
         """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``."""

@@ -135,10 +135,7 @@ pub fn d_dt(node: &Node) -> Node {
                     _ => {
                         // (a^b)' = a^b (b' log a + b a'/a)
                         let whole = bin(BinOp::Pow, a.clone(), b.clone());
-                        let inner = add(
-                            mul(db, call(Func::Log, a.clone())),
-                            mul(b, div(da, a)),
-                        );
+                        let inner = add(mul(db, call(Func::Log, a.clone())), mul(b, div(da, a)));
                         mul(whole, inner)
                     }
                 },

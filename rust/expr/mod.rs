@@ -8,7 +8,7 @@
 //! let v = f.eval(&[0.5, -1.0], 0.0, 0.0, 0.0);
 //! assert!((v - (0.5 + 2.0 + 0.5 * 0.25f64.sin() - 1f64.cos())).abs() < 1e-15);
 //! let r = Expr::parse("cos(0.5*t)", Context::Reference).unwrap();
-//! assert_eq!(r.derivative_t().unwrap().source(), "-sin(0.5*t)*0.5");
+//! assert_eq!(r.derivative_t().unwrap().source(), "-(sin(0.5*t)*0.5)");
 //! ```
 //!
 //! Language: `+ - * / ^` (also `**`), unary minus, parentheses, numbers (`2`, `.5`,
@@ -26,7 +26,7 @@ use std::fmt;
 use crate::error::CoreError;
 
 pub use parser::{BinOp, Func, Node, Var};
-pub use tape::{Op, Tape};
+pub use tape::{Ins, Op, Tape};
 
 /// Which signal an expression defines, and so which variables it may read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -153,14 +153,14 @@ impl Expr {
         tree: Node,
         x_uses: Vec<(usize, usize)>,
     ) -> Result<Expr, ExprError> {
-        let tape = tape::compile(&tree).map_err(|depth| {
+        let tape = tape::compile(&tree).map_err(|temps| {
             ExprError::new(
                 &source,
                 0,
                 format!(
-                    "needs an operand stack of {depth} (at most {}): split the expression \
-                     or remove brackets",
-                    tape::STACK
+                    "needs {temps} intermediate values at once (at most {}): split it into \
+                     simpler terms",
+                    tape::REGS - crate::plant::MAX_N - 3
                 ),
             )
         })?;

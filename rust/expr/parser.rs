@@ -244,7 +244,10 @@ impl Parser<'_> {
             Tok::End => Err(self.err(pos, "unexpected end of expression".into())),
             other => Err(self.err(
                 pos,
-                format!("expected a number, a name or '(' but found {}", describe(&other)),
+                format!(
+                    "expected a number, a name or '(' but found {}",
+                    describe(&other)
+                ),
             )),
         }
     }
@@ -314,6 +317,15 @@ impl Parser<'_> {
                 }
                 Some(Ok(i)) if name[1..].starts_with('0') => {
                     return Err(self.err(pos, format!("write x{i}, without leading zeros")))
+                }
+                Some(Ok(i)) if i > crate::plant::MAX_N => {
+                    return Err(self.err(
+                        pos,
+                        format!(
+                            "x{i} is beyond the largest supported plant order {}",
+                            crate::plant::MAX_N
+                        ),
+                    ))
                 }
                 Some(Ok(i)) => Some(Var::X(i - 1)),
                 _ => None,
@@ -428,7 +440,11 @@ impl Node {
                 };
                 // Left-associative operators need brackets on a right operand of equal
                 // precedence (a - (b - c)); `^` is right-associative, the other way round.
-                let (lp, rp) = if *op == BinOp::Pow { (p + 1, p) } else { (p, p + 1) };
+                let (lp, rp) = if *op == BinOp::Pow {
+                    (p + 1, p)
+                } else {
+                    (p, p + 1)
+                };
                 a.write(f, lp)?;
                 f.write_str(sym)?;
                 b.write(f, rp)?;

@@ -1,36 +1,33 @@
-//! The compiled form: a flat instruction tape for a stack machine over `f64`.
+//! The compiled form: straight-line code for a small register machine over `f64`.
 //!
 //! Compilation hash-conses the tree into a DAG, so a subexpression written twice
-//! (`sin(0.3*t)` in the paper's case 2) is computed once, kept in a slot, and reloaded.
-//! Constant operands are fused into the instruction (`x*2` is one `MulC`), `a^2` becomes
-//! `a*a`, and wholly constant subtrees are folded. Every rewrite computes bit-for-bit what
-//! the tree computes (IEEE `+` and `*` are commutative; folding does the same operations
-//! earlier), so the tape agrees exactly with a naive evaluation of the text.
+//! (`sin(0.3*t)` in the paper's case 2) is computed once. Each operation becomes one
+//! instruction `r[dst] = op(r[a], r[b])`; the inputs live in fixed registers (`x1..x8`,
+//! `z`, `t`, `u`), constants are folded into the instruction (`x*2` is one `MulC`),
+//! `a^2` becomes `a*a`, wholly constant subtrees are folded, and a temporary register is
+//! reused as soon as its last reader has run. Every rewrite computes bit-for-bit what the
+//! tree computes (IEEE `+` and `*` are commutative; folding does the same operations
+//! earlier), so the code agrees exactly with a naive evaluation of the text.
 //!
-//! Evaluation touches only two small arrays on the machine stack: no allocation, no
-//! recursion, one `match` per instruction with the top of the stack kept in a register.
+//! Evaluation touches one 32-entry array on the machine stack: no allocation, no
+//! recursion, one `match` per operation, and register indices masked to the array size so
+//! that no bounds check is left in the loop.
 
 use std::collections::HashMap;
 
 use super::parser::{BinOp, Func, Node, Var};
+use crate::plant::MAX_N;
 
-/// Deepest operand stack a tape may need (checked at compile time).
-pub const STACK: usize = 32;
-/// Common subexpressions kept in slots; beyond this they are simply recomputed.
-pub const SLOTS: usize = 16;
+/// Largest register file (a power of two: indices are masked with `size − 1`). Each
+/// tape runs on the smallest of 16, 32 or 64 registers that holds it, so the file that is
+/// zeroed per evaluation stays small.
+pub const REGS: usize = 64;
 
-/// One instruction. Operands are popped from the stack, the result pushed.
+/// The operation of one instruction; the `…C` forms carry a constant operand.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Op {
+    /// `r[dst] = c` (a constant needed in a register).
     Const(f64),
-    X(usize),
-    Z,
-    T,
-    U,
-    /// Push a stored common subexpression.
-    Load(usize),
-    /// Store the top of the stack in a slot (and keep it).
-    Tee(usize),
     Neg,
     Add,
     Sub,
@@ -39,7 +36,7 @@ pub enum Op {
     Pow,
     Min,
     Max,
-    /// `top + c`, `top − c`, `c − top`, `top · c`, `top / c`, `c / top`.
+    /// `a + c`, `a − c`, `c − a`, `a · c`, `a / c`, `c / a`, `a ^ c`.
     AddC(f64),
     SubC(f64),
     RSubC(f64),
@@ -49,13 +46,31 @@ pub enum Op {
     PowC(f64),
     Square,
     Func(Func),
+    /// `r[dst] = sin a`, `r[b] = cos a` in one call (the argument of both is shared).
+    SinCos,
 }
 
-/// The compiled tape.
+/// `r[dst] = op(r[a], r[b])`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ins {
+    pub op: Op,
+    pub dst: u8,
+    pub a: u8,
+    pub b: u8,
+}
+
+/// The compiled code.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tape {
-    pub ops: Vec<Op>,
-    pub stack_depth: usize,
+    pub ops: Vec<Ins>,
+    /// Register holding the value at the end.
+    pub result: u8,
+    /// Registers `0..n_x` hold `x1..`, then `z`, `t`, `u` (highest `x` index read + 1).
+    pub n_x: usize,
+    /// Temporary registers used (after the inputs).
+    pub temps: usize,
+    /// Size of the register file it runs on (16, 32 or 64).
+    pub size: usize,
 }
 
 /// A DAG node: children are indices into the node list.
@@ -123,10 +138,11 @@ impl Dag {
         self.intern(d)
     }
 
+    /// Counts the readers of every node (the root has one: the result).
     fn count_uses(&mut self, root: usize) {
         self.uses[root] += 1;
         if self.uses[root] > 1 {
-            return; // children were counted on the first visit
+            return; // its own reads were counted on the first visit
         }
         match self.nodes[root] {
             D::Neg(a) | D::Call(_, a) => self.count_uses(a),
@@ -141,81 +157,143 @@ impl Dag {
 
 struct Emitter<'a> {
     dag: &'a Dag,
-    ops: Vec<Op>,
-    slot_of: Vec<Option<usize>>,
-    slots: usize,
-    depth: usize,
-    max_depth: usize,
+    ops: Vec<Ins>,
+    /// Register of each emitted node.
+    reg: Vec<Option<u8>>,
+    /// Readers of each node still to be emitted.
+    left: Vec<u32>,
+    free: Vec<u8>,
+    temps: usize,
+    /// Registers of `z`, `t`, `u` follow those of `x1..x{n_x}`; temporaries follow them.
+    n_x: usize,
+    overflow: bool,
 }
 
 impl Emitter<'_> {
-    fn push(&mut self, op: Op, delta: isize) {
-        self.ops.push(op);
-        self.depth = (self.depth as isize + delta) as usize;
-        self.max_depth = self.max_depth.max(self.depth);
+    fn alloc(&mut self) -> u8 {
+        if let Some(r) = self.free.pop() {
+            return r;
+        }
+        let r = self.n_x + 3 + self.temps;
+        self.temps += 1;
+        if r >= REGS {
+            self.overflow = true;
+            return (REGS - 1) as u8;
+        }
+        r as u8
     }
 
-    fn leaf(&self, i: usize) -> Option<Op> {
-        match self.dag.nodes[i] {
-            D::Const(b) => Some(Op::Const(f64::from_bits(b))),
-            D::Var(Var::X(k)) => Some(Op::X(k)),
-            D::Var(Var::Z) => Some(Op::Z),
-            D::Var(Var::T) => Some(Op::T),
-            D::Var(Var::U) => Some(Op::U),
-            _ => None,
-        }
-    }
-
-    fn emit(&mut self, i: usize) {
-        if let Some(s) = self.slot_of[i] {
-            self.push(Op::Load(s), 1);
-            return;
-        }
-        if let Some(op) = self.leaf(i) {
-            self.push(op, 1);
-            return;
-        }
-        match self.dag.nodes[i] {
-            D::Neg(a) => {
-                self.emit(a);
-                self.push(Op::Neg, 0);
+    /// Marks one read of node `i` done; frees its temporary after the last.
+    fn release(&mut self, i: usize) {
+        self.left[i] -= 1;
+        if self.left[i] == 0 {
+            if let Some(r) = self.reg[i] {
+                if r as usize >= self.n_x + 3 {
+                    self.free.push(r);
+                    // Lowest register first keeps the file compact.
+                    self.free.sort_unstable_by(|a, b| b.cmp(a));
+                }
             }
-            D::Call(f, a) => {
-                self.emit(a);
-                self.push(Op::Func(f), 0);
-            }
-            D::Bin(op, a, b) => self.emit_bin(op, a, b),
-            _ => unreachable!("leaves handled above"),
-        }
-        if self.dag.uses[i] > 1 && self.slots < SLOTS {
-            self.slot_of[i] = Some(self.slots);
-            self.push(Op::Tee(self.slots), 0);
-            self.slots += 1;
         }
     }
 
-    fn emit_bin(&mut self, op: BinOp, a: usize, b: usize) {
-        let (ca, cb) = (self.dag.constant(a), self.dag.constant(b));
-        let fused = match (op, ca, cb) {
-            (BinOp::Pow, _, Some(c)) if c == 2.0 => Some((a, Op::Square)),
-            (BinOp::Pow, _, Some(c)) => Some((a, Op::PowC(c))),
-            (BinOp::Add, _, Some(c)) => Some((a, Op::AddC(c))),
-            (BinOp::Add, Some(c), _) => Some((b, Op::AddC(c))),
-            (BinOp::Sub, _, Some(c)) => Some((a, Op::SubC(c))),
-            (BinOp::Sub, Some(c), _) => Some((b, Op::RSubC(c))),
-            (BinOp::Mul, _, Some(c)) => Some((a, Op::MulC(c))),
-            (BinOp::Mul, Some(c), _) => Some((b, Op::MulC(c))),
-            (BinOp::Div, _, Some(c)) => Some((a, Op::DivC(c))),
-            (BinOp::Div, Some(c), _) => Some((b, Op::RDivC(c))),
+    fn input(&self, v: Var) -> u8 {
+        match v {
+            Var::X(k) => k as u8,
+            Var::Z => self.n_x as u8,
+            Var::T => self.n_x as u8 + 1,
+            Var::U => self.n_x as u8 + 2,
+        }
+    }
+
+    /// Emits node `i` (once) and returns its register.
+    fn emit(&mut self, i: usize) -> u8 {
+        if let Some(r) = self.reg[i] {
+            return r;
+        }
+        let (op, a, b) = match self.dag.nodes[i] {
+            D::Var(v) => {
+                let r = self.input(v);
+                self.reg[i] = Some(r);
+                return r;
+            }
+            D::Const(bits) => (Op::Const(f64::from_bits(bits)), 0, 0),
+            D::Neg(x) => {
+                let r = self.emit(x);
+                self.release(x);
+                (Op::Neg, r, r)
+            }
+            D::Call(f @ (Func::Sin | Func::Cos), x) if self.partner(f, x).is_some() => {
+                return self.sin_cos(i, f, x);
+            }
+            D::Call(f, x) => {
+                let r = self.emit(x);
+                self.release(x);
+                (Op::Func(f), r, r)
+            }
+            D::Bin(op, x, y) => self.bin(op, x, y),
+        };
+        let dst = self.alloc();
+        self.ops.push(Ins { op, dst, a, b });
+        self.reg[i] = Some(dst);
+        dst
+    }
+
+    /// The not yet emitted `cos x` of a `sin x` (or the other way round).
+    fn partner(&self, f: Func, x: usize) -> Option<usize> {
+        let other = if f == Func::Sin { Func::Cos } else { Func::Sin };
+        let j = *self.dag.ids.get(&D::Call(other, x))?;
+        self.reg[j].is_none().then_some(j)
+    }
+
+    /// `sin x` and `cos x` together: one libm `sincos` call, as the compiler does for the
+    /// hand-written built-ins (the same values as separate calls).
+    fn sin_cos(&mut self, i: usize, f: Func, x: usize) -> u8 {
+        let j = self.partner(f, x).expect("checked by the caller");
+        let r = self.emit(x);
+        self.release(x);
+        self.release(x);
+        let (sin_node, cos_node) = if f == Func::Sin { (i, j) } else { (j, i) };
+        let (rs, rc) = (self.alloc(), self.alloc());
+        self.ops.push(Ins {
+            op: Op::SinCos,
+            dst: rs,
+            a: r,
+            b: rc,
+        });
+        self.reg[sin_node] = Some(rs);
+        self.reg[cos_node] = Some(rc);
+        self.reg[i].expect("just set")
+    }
+
+    fn bin(&mut self, op: BinOp, x: usize, y: usize) -> (Op, u8, u8) {
+        let (cx, cy) = (self.dag.constant(x), self.dag.constant(y));
+        let fused = match (op, cx, cy) {
+            (BinOp::Pow, _, Some(2.0)) => Some((x, Op::Square)),
+            (BinOp::Pow, _, Some(c)) => Some((x, Op::PowC(c))),
+            (BinOp::Add, _, Some(c)) => Some((x, Op::AddC(c))),
+            (BinOp::Add, Some(c), _) => Some((y, Op::AddC(c))),
+            (BinOp::Sub, _, Some(c)) => Some((x, Op::SubC(c))),
+            (BinOp::Sub, Some(c), _) => Some((y, Op::RSubC(c))),
+            (BinOp::Mul, _, Some(c)) => Some((x, Op::MulC(c))),
+            (BinOp::Mul, Some(c), _) => Some((y, Op::MulC(c))),
+            (BinOp::Div, _, Some(c)) => Some((x, Op::DivC(c))),
+            (BinOp::Div, Some(c), _) => Some((y, Op::RDivC(c))),
             _ => None,
         };
         if let Some((operand, fop)) = fused {
-            self.emit(operand);
-            self.push(fop, 0);
-            return;
+            let r = self.emit(operand);
+            // The constant side was never emitted: count its read as done too.
+            let other = if operand == x { y } else { x };
+            if self.left[other] > 0 {
+                self.release(other);
+            }
+            self.release(operand);
+            return (fop, r, r);
         }
-        self.emit(a);
-        self.emit(b);
+        let (a, b) = (self.emit(x), self.emit(y));
+        self.release(x);
+        self.release(y);
         let o = match op {
             BinOp::Add => Op::Add,
             BinOp::Sub => Op::Sub,
@@ -225,12 +303,22 @@ impl Emitter<'_> {
             BinOp::Min => Op::Min,
             BinOp::Max => Op::Max,
         };
-        self.push(o, -1);
+        (o, a, b)
     }
 }
 
-/// Compiles `root`; `Err(depth)` if it needs a deeper stack than [`STACK`].
+fn max_x(n: &Node) -> usize {
+    match n {
+        Node::Var(Var::X(k)) => k + 1,
+        Node::Var(_) | Node::Num(_) => 0,
+        Node::Neg(a) | Node::Call(_, a) => max_x(a),
+        Node::Bin(_, a, b) => max_x(a).max(max_x(b)),
+    }
+}
+
+/// Compiles `root`; `Err(n)` if it needs more than the available temporary registers.
 pub fn compile(root: &Node) -> Result<Tape, usize> {
+    debug_assert!(max_x(root) <= MAX_N);
     let mut dag = Dag::default();
     let r = dag.add(root);
     dag.count_uses(r);
@@ -238,18 +326,27 @@ pub fn compile(root: &Node) -> Result<Tape, usize> {
     let mut em = Emitter {
         dag: &dag,
         ops: Vec::new(),
-        slot_of: vec![None; n],
-        slots: 0,
-        depth: 0,
-        max_depth: 0,
+        reg: vec![None; n],
+        left: dag.uses.clone(),
+        free: Vec::new(),
+        temps: 0,
+        n_x: max_x(root),
+        overflow: false,
     };
-    em.emit(r);
-    if em.max_depth > STACK {
-        return Err(em.max_depth);
+    let result = em.emit(r);
+    if em.overflow {
+        return Err(em.temps);
     }
+    let used = em.n_x + 3 + em.temps;
     Ok(Tape {
         ops: em.ops,
-        stack_depth: em.max_depth,
+        result,
+        n_x: em.n_x,
+        temps: em.temps,
+        size: [16, 32, 64]
+            .into_iter()
+            .find(|&s| used <= s)
+            .unwrap_or(REGS),
     })
 }
 
@@ -319,58 +416,55 @@ pub fn apply_bin(op: BinOp, a: f64, b: f64) -> f64 {
 }
 
 impl Tape {
-    /// Runs the tape. `x` must hold every state the expression reads (checked when the
-    /// model is built).
+    /// Runs the code. `x` must hold at least [`Tape::n_x`] states (checked when the model
+    /// is built).
     #[inline]
     pub fn eval(&self, x: &[f64], z: f64, t: f64, u: f64) -> f64 {
-        let mut stack = [0.0f64; STACK];
-        let mut slots = [0.0f64; SLOTS];
-        // `top` caches stack[sp]; stack[..sp] holds the rest.
-        let mut top = 0.0f64;
-        let mut sp = 0usize;
-        macro_rules! push {
-            ($v:expr) => {{
-                let v = $v;
-                stack[sp] = top;
-                sp += 1;
-                top = v;
-            }};
+        match self.size {
+            16 => self.run::<16>(x, z, t, u),
+            32 => self.run::<32>(x, z, t, u),
+            _ => self.run::<64>(x, z, t, u),
         }
-        macro_rules! pop2 {
-            ($f:expr) => {{
-                sp -= 1;
-                let a = stack[sp];
-                top = $f(a, top);
-            }};
+    }
+
+    #[inline(always)]
+    fn run<const R: usize>(&self, x: &[f64], z: f64, t: f64, u: f64) -> f64 {
+        let mask = R - 1;
+        let mut r = [0.0f64; R];
+        let n = self.n_x;
+        r[..n].copy_from_slice(&x[..n]);
+        r[n] = z;
+        r[n + 1] = t;
+        r[n + 2] = u;
+        for ins in &self.ops {
+            let a = r[ins.a as usize & mask];
+            let b = r[ins.b as usize & mask];
+            r[ins.dst as usize & mask] = match ins.op {
+                Op::Const(c) => c,
+                Op::Neg => -a,
+                Op::Add => a + b,
+                Op::Sub => a - b,
+                Op::Mul => a * b,
+                Op::Div => a / b,
+                Op::Pow => apply_bin(BinOp::Pow, a, b),
+                Op::Min => min_nan(a, b),
+                Op::Max => max_nan(a, b),
+                Op::AddC(c) => a + c,
+                Op::SubC(c) => a - c,
+                Op::RSubC(c) => c - a,
+                Op::MulC(c) => a * c,
+                Op::DivC(c) => a / c,
+                Op::RDivC(c) => c / a,
+                Op::PowC(c) => a.powf(c),
+                Op::Square => a * a,
+                Op::Func(f) => apply_func(f, a),
+                Op::SinCos => {
+                    let (sin, cos) = a.sin_cos();
+                    r[ins.b as usize & mask] = cos;
+                    sin
+                }
+            };
         }
-        for op in &self.ops {
-            match *op {
-                Op::Const(c) => push!(c),
-                Op::X(i) => push!(x[i]),
-                Op::Z => push!(z),
-                Op::T => push!(t),
-                Op::U => push!(u),
-                Op::Load(s) => push!(slots[s]),
-                Op::Tee(s) => slots[s] = top,
-                Op::Neg => top = -top,
-                Op::Add => pop2!(|a, b| a + b),
-                Op::Sub => pop2!(|a, b| a - b),
-                Op::Mul => pop2!(|a, b| a * b),
-                Op::Div => pop2!(|a, b| a / b),
-                Op::Pow => pop2!(|a: f64, b: f64| if b == 2.0 { a * a } else { a.powf(b) }),
-                Op::Min => pop2!(min_nan),
-                Op::Max => pop2!(max_nan),
-                Op::AddC(c) => top += c,
-                Op::SubC(c) => top -= c,
-                Op::RSubC(c) => top = c - top,
-                Op::MulC(c) => top *= c,
-                Op::DivC(c) => top /= c,
-                Op::RDivC(c) => top = c / top,
-                Op::PowC(c) => top = top.powf(c),
-                Op::Square => top *= top,
-                Op::Func(f) => top = apply_func(f, top),
-            }
-        }
-        top
+        r[self.result as usize & mask]
     }
 }

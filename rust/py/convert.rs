@@ -9,16 +9,17 @@ use pyo3::types::PyDict;
 
 use crate::design::Pole;
 use crate::error::{CoreError, Result};
+use crate::expr::{Context, Expr};
 use crate::model::{
     Feedback, IntegratorSpec, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec,
 };
 use crate::multirate::MultirateSettings;
 use crate::nonlinearity::{Drive, Nonlinearity};
 use crate::plant::InputChannel;
-use crate::reference::Reference;
+use crate::reference::{Interpolation, Reference, Sampled};
 
 /// A dict together with its dotted path, for error messages.
-struct Section<'py> {
+pub struct Section<'py> {
     dict: Bound<'py, PyDict>,
     path: String,
 }
@@ -99,7 +100,7 @@ impl<'py> Section<'py> {
     }
 }
 
-fn section_of<'py>(v: &Bound<'py, PyAny>, path: String) -> Result<Section<'py>> {
+pub fn section_of<'py>(v: &Bound<'py, PyAny>, path: String) -> Result<Section<'py>> {
     let dict = v
         .cast::<PyDict>()
         .map_err(|_| CoreError::invalid(&path, "must be a mapping"))?
@@ -116,6 +117,15 @@ fn unknown(field: String, kind: &str, allowed: &str) -> CoreError {
     CoreError::invalid(field, format!("unknown kind {kind:?}, allowed: {allowed}"))
 }
 
+/// Compiles the string at `key` in `context`; the error names `field` (the signal, as the
+/// user knows it) and the position in the text.
+fn expression(s: &Section<'_>, key: &str, context: Context, field: &str) -> Result<Box<Expr>> {
+    let src = s.str(key)?;
+    Expr::parse(&src, context)
+        .map(Box::new)
+        .map_err(|e| e.into_core(field))
+}
+
 fn nonlinearity(s: &Section<'_>) -> Result<Nonlinearity> {
     let kind = s.str("kind")?;
     Ok(match kind.as_str() {
@@ -123,11 +133,12 @@ fn nonlinearity(s: &Section<'_>) -> Result<Nonlinearity> {
         "paper1" => Nonlinearity::Paper1,
         "paper2" => Nonlinearity::Paper2,
         "linear" => Nonlinearity::Linear(s.vec("weights")?),
+        "expr" => Nonlinearity::Expr(expression(s, "expr", Context::Plant, &s.path)?),
         _ => {
             return Err(unknown(
                 s.field("kind"),
                 &kind,
-                "zero, paper1, paper2, linear",
+                "zero, paper1, paper2, linear, expr",
             ))
         }
     })
@@ -138,7 +149,8 @@ fn drive(s: &Section<'_>) -> Result<Drive> {
     Ok(match kind.as_str() {
         "paper2" => Drive::Paper2,
         "linear" => Drive::Linear(s.vec("weights")?),
-        _ => return Err(unknown(s.field("kind"), &kind, "paper2, linear")),
+        "expr" => Drive::Expr(expression(s, "expr", Context::Drive, &s.path)?),
+        _ => return Err(unknown(s.field("kind"), &kind, "paper2, linear, expr")),
     })
 }
 
@@ -214,20 +226,87 @@ fn l1(s: &Section<'_>) -> Result<L1Spec> {
     })
 }
 
-fn reference(s: &Section<'_>) -> Result<Reference> {
+/// Reads a reference (also each term of a sum); public for `_core.reference_eval`.
+pub fn reference(s: &Section<'_>) -> Result<Reference> {
     let kind = s.str("kind")?;
+    let sinusoid = || -> Result<[f64; 4]> {
+        Ok([
+            s.f64("amplitude")?,
+            s.f64("omega")?,
+            s.f64("phase")?,
+            s.f64("offset")?,
+        ])
+    };
     Ok(match kind.as_str() {
-        "cosine" => Reference::Cosine {
-            amplitude: s.f64("amplitude")?,
-            omega: s.f64("omega")?,
-            phase: s.f64("phase")?,
-            offset: s.f64("offset")?,
-        },
+        "cosine" => {
+            let [amplitude, omega, phase, offset] = sinusoid()?;
+            Reference::Cosine {
+                amplitude,
+                omega,
+                phase,
+                offset,
+            }
+        }
+        "sine" => {
+            let [amplitude, omega, phase, offset] = sinusoid()?;
+            Reference::Sine {
+                amplitude,
+                omega,
+                phase,
+                offset,
+            }
+        }
         "step" => Reference::Step {
             value: s.f64("value")?,
             start: s.f64("start")?,
         },
-        _ => return Err(unknown(s.field("kind"), &kind, "cosine, step")),
+        "square" => Reference::Square {
+            amplitude: s.f64("amplitude")?,
+            period: s.f64("period")?,
+            rise: s.f64("rise")?,
+            offset: s.f64("offset")?,
+        },
+        "sum" => {
+            let field = s.field("terms");
+            let list = s
+                .any("terms")?
+                .extract::<Vec<Bound<'_, PyAny>>>()
+                .map_err(|_| CoreError::invalid(&field, "must be a list of references"))?;
+            let terms = list
+                .iter()
+                .enumerate()
+                .map(|(i, t)| reference(&section_of(t, format!("{field}[{i}]"))?))
+                .collect::<Result<Vec<_>>>()?;
+            Reference::Sum(terms)
+        }
+        "expr" => {
+            let r = expression(s, "expr", Context::Reference, &s.field("expr"))?;
+            let dr = match s.optional("rate_expr") {
+                Some(_) => expression(s, "rate_expr", Context::Reference, &s.field("rate_expr"))?,
+                None => Box::new(
+                    r.derivative_t()
+                        .map_err(|e| e.into_core(&s.field("expr")))?,
+                ),
+            };
+            Reference::Expr { r, dr }
+        }
+        "sampled" => {
+            let kind = s.str("interpolation")?;
+            let interpolation = match kind.as_str() {
+                "linear" => Interpolation::Linear,
+                "pchip" => Interpolation::Pchip,
+                _ => return Err(unknown(s.field("interpolation"), &kind, "linear, pchip")),
+            };
+            let sampled = Sampled::new(&s.path, s.vec("times")?, s.vec("values")?, interpolation)?;
+            Reference::Sampled(Box::new(sampled))
+        }
+        _ => {
+            return Err(unknown(
+                s.field("kind"),
+                &kind,
+                "cosine, sine, step, square, sum, expr, sampled",
+            ))
+        }
     })
 }
 
