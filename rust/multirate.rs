@@ -17,6 +17,9 @@
 //! it there moves the cost; so the first `startup_time` seconds (and the same span after
 //! a step of the reference) use a small macro step, a small `ratio` and an extra corrector
 //! pass. Afterwards heavy numerical damping of that mode costs next to nothing in `J`.
+//! Within a macro step the reference is read from its cubic Hermite interpolant between
+//! `r(t)` and the left limit `r(t + H⁻)`, so a jump of `r` takes effect exactly at the
+//! step boundary it falls on.
 
 use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
 use crate::plant::{dot, MAX_N};
@@ -149,7 +152,7 @@ impl Multirate {
         let c0 = cl.coupling(s);
         // The reference is smooth on the macro step: interpolate it like the plant.
         let (ra, dra) = cl.model.reference.eval(t);
-        let (rb, drb) = cl.model.reference.eval(t + h);
+        let (rb, drb) = cl.model.reference.eval_left(t + h);
         let r_ends = [ra, dra, rb, drb];
         self.slow_start[..se].copy_from_slice(&s[..se]);
         cl.slow_rhs(t, s, c0, &mut self.slow_rate_start);

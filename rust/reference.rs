@@ -188,6 +188,30 @@ impl Sampled {
 }
 
 impl Reference {
+    /// Times at which the signal jumps (steps, also inside sums), where an integrator
+    /// that assumes smooth inputs should restart carefully.
+    /// The left limit `(r(t⁻), ṙ(t⁻))`: equal to [`Reference::eval`] except exactly at a
+    /// jump, where it is the value just before it. An integrator step that ends on a
+    /// jump must not see the new value yet.
+    pub fn eval_left(&self, t: f64) -> (f64, f64) {
+        match self {
+            Reference::Step { value, start } => (if t > *start { *value } else { 0.0 }, 0.0),
+            Reference::Sum(parts) => parts.iter().fold((0.0, 0.0), |(r, d), p| {
+                let (pr, pd) = p.eval_left(t);
+                (r + pr, d + pd)
+            }),
+            _ => self.eval(t),
+        }
+    }
+
+    pub fn jump_times(&self) -> Vec<f64> {
+        match self {
+            Reference::Step { start, .. } => vec![*start],
+            Reference::Sum(parts) => parts.iter().flat_map(Reference::jump_times).collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// The paper's reference `cos(0.5 t)`.
     pub fn paper() -> Self {
         Reference::Cosine {

@@ -9,7 +9,6 @@ use crate::integrate::Rk4;
 use crate::model::{IntegratorSpec, Model};
 use crate::multirate::{MacroStep, Multirate, MultirateSettings};
 use crate::plant::dot;
-use crate::reference::Reference;
 use crate::schedule::{GainSchedule, Scheduler};
 use crate::score::{divergence_penalty, Metrics, Scorer};
 
@@ -225,8 +224,8 @@ fn careful_windows(model: &Model) -> Vec<(u64, u64)> {
         return Vec::new();
     }
     let mut w = vec![(0, t.startup_ticks)];
-    if let Reference::Step { start, .. } = model.reference {
-        if start > 0.0 {
+    for start in model.reference.jump_times() {
+        if start > 0.0 && start < t.t_end {
             // Land the careful phase on a macro-step boundary at or before the jump.
             let a = ((start / t.tick).floor() as u64) / t.ticks_per_step * t.ticks_per_step;
             w.push((a, a + t.startup_ticks + t.ticks_per_step));

@@ -102,3 +102,18 @@ def test_bad_multirate_settings_are_typed_errors():
         with pytest.raises(f.ConfigError) as info:
             f.paper_scenario(1, integrator=f.Integrator(**{"kind": "multirate", **kw}))
         assert info.value.field == field
+
+
+def test_reference_step_mid_run_matches_rk4():
+    # A jump of r re-enters the careful start-up phase and takes effect exactly at the
+    # macro-step boundary it falls on. The step excites the fast mode again, and with the
+    # fuzzy gain the schedule's |e| > ke switch amplifies small differences: RK4 itself
+    # moves J by 2.5e-5 between dt = 1e-5 and 5e-6 there (measured: multirate vs RK4 at
+    # 5e-6, 6.7e-7 fixed and 2.6e-5 fuzzy).
+    ref = f.Reference(kind="step", value=0.5, start=2.0)
+    rk4 = dataclasses.replace(f.paper_scenario(1, t_end=4.0), reference=ref, dt=5e-6)
+    mr = dataclasses.replace(rk4, integrator=f.Integrator(kind="multirate"))
+    for gain, rel in ((None, 5e-6), (f.PAPER_REFERENCE_PARAMS, 1e-4)):
+        a, b = f.simulate(rk4, gain), f.simulate(mr, gain)
+        assert not a.diverged and not b.diverged
+        assert b.cost == pytest.approx(a.cost, rel=rel)
