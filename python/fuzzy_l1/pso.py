@@ -326,7 +326,7 @@ class ParticleSwarm:
                 c1=state["c1"],
                 c2=state["c2"],
                 vmax_divisor=state["vmax_divisor"],
-                rng=0,  # placeholder; the bit-generator state is replaced below
+                rng=0,  # any seed: the bit-generator state is replaced below
             )
             n, d = swarm.n_particles, swarm.dims
 

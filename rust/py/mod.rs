@@ -108,7 +108,7 @@ impl PyModel {
     }
 }
 
-/// Runs `work` on a helper thread without the interpreter lock, polling for signals.
+/// Runs `work` on a worker thread without the interpreter lock, polling for signals.
 fn run_interruptible<T: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool) -> Result<T, CoreError> + Send,
