@@ -97,18 +97,6 @@ impl Layout {
     }
 }
 
-/// Signals computed alongside the derivative, at the same `(t, state)`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Signals {
-    /// Adaptive control `u_ad`.
-    pub u_ad: f64,
-    /// Total plant input `u = u_ad − kmᵀ x`.
-    pub u: f64,
-    /// Reference `r` and its rate `ṙ`.
-    pub r: f64,
-    pub dr: f64,
-}
-
 /// The closed loop with the feedback gain `k` currently held.
 #[derive(Debug, Clone)]
 pub struct ClosedLoop<'a> {
@@ -171,12 +159,11 @@ impl<'a> ClosedLoop<'a> {
     fn slow_rhs_n<const N: usize>(&self, t: f64, s: &[f64], c: f64, ds: &mut [f64]) {
         let plant = &self.model.plant;
         let l = &self.layout;
-        let n = N;
         let x: &[f64; N] = s[..N].try_into().expect("state holds x");
         let w_in = match plant.channel {
             InputChannel::Lag { .. } => c,
-            InputChannel::Identity => c - dot(&plant.km[..n], x),
-            InputChannel::Gain(g) => g * (c - dot(&plant.km[..n], x)),
+            InputChannel::Identity => c - dot(&plant.km[..N], x),
+            InputChannel::Gain(g) => g * (c - dot(&plant.km[..N], x)),
         };
         let z = match &plant.unmodeled {
             Some(um) => {
@@ -198,22 +185,21 @@ impl<'a> ClosedLoop<'a> {
     /// `ds[slow_end..dim]`, reading the plant state from `x` (length n) rather than `s`
     /// and the reference value `r` from the caller (who may interpolate it).
     #[inline]
-    pub fn fast_rhs(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) -> f64 {
+    pub fn fast_rhs(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) {
         by_order!(self.layout.n, fast_rhs_n, self, s, x, r, ds)
     }
 
     // Monomorphised per plant order so the small loops unroll and lose their bounds
     // checks: this is the innermost function of the multirate scheme.
     #[inline(always)]
-    fn fast_rhs_n<const N: usize>(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) -> f64 {
+    fn fast_rhs_n<const N: usize>(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) {
         let plant = &self.model.plant;
         let ctrl = &self.model.l1;
         let l = &self.layout;
-        let n = N;
         let x: &[f64; N] = x[..N].try_into().expect("x has n entries");
 
         let u_ad = self.u_ad(s);
-        let u = u_ad - dot(&plant.km[..n], x);
+        let u = u_ad - dot(&plant.km[..N], x);
         if let (Some(i), InputChannel::Lag { omega_a }) = (l.ua, plant.channel) {
             ds[i] = omega_a * (u - s[i]);
         }
@@ -222,7 +208,7 @@ impl<'a> ClosedLoop<'a> {
             .expect("state holds x_hat");
         let mut x_inf = 0.0f64;
         let mut xt_pb = 0.0;
-        for i in 0..n {
+        for i in 0..N {
             x_inf = x_inf.max(x[i].abs());
             xt_pb += (x_hat[i] - x[i]) * ctrl.pb[i];
         }
@@ -242,21 +228,14 @@ impl<'a> ClosedLoop<'a> {
             -self.k * (eta - ctrl.kg * r),
             &mut ds[l.xi..l.xi + l.xi_len],
         );
-        u
     }
 
-    /// Writes the derivative of the whole loop into `ds` and returns the signals used.
+    /// Writes the derivative of the whole loop into `ds`: the two halves on one state.
     #[inline]
-    pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) -> Signals {
-        let (r, dr) = self.model.reference.eval(t);
+    pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) {
+        let (r, _) = self.model.reference.eval(t);
         self.slow_rhs(t, s, self.coupling(s), ds);
-        let u = self.fast_rhs(s, &s[..self.layout.n], r, ds);
-        Signals {
-            u_ad: self.u_ad(s),
-            u,
-            r,
-            dr,
-        }
+        self.fast_rhs(s, &s[..self.layout.n], r, ds);
     }
 
     /// Clamps the three estimates into their sets; returns how many moved.

@@ -208,11 +208,10 @@ impl Multirate {
             coupling[2] = cl.coupling(s);
             out.substeps += substeps;
             out.peak_u = peak;
-            // Plant corrector with the sub-stepped coupling.
-            let fast_end: State = *s;
+            // Plant corrector with the sub-stepped coupling (it touches only the slow block,
+            // so the controller state just computed stays in place).
             s[..se].copy_from_slice(&self.slow_start[..se]);
             self.slow_rk4(cl, t, h, coupling, s);
-            s[se..dim].copy_from_slice(&fast_end[se..dim]);
         }
         self.history = Some((h, coupling));
         out
