@@ -31,6 +31,7 @@ macro_rules! by_order {
         }
     };
 }
+pub(crate) use by_order;
 
 /// Capacity of the fixed-size state buffer.
 pub const MAX_STATE: usize = 2 * MAX_N + 1 + MAX_ORDER + 3 + MAX_ORDER;
@@ -192,7 +193,7 @@ impl<'a> ClosedLoop<'a> {
     // Monomorphised per plant order so the small loops unroll and lose their bounds
     // checks: this is the innermost function of the multirate scheme.
     #[inline(always)]
-    fn fast_rhs_n<const N: usize>(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) {
+    pub(crate) fn fast_rhs_n<const N: usize>(&self, s: &[f64], x: &[f64], r: f64, ds: &mut [f64]) {
         let plant = &self.model.plant;
         let ctrl = &self.model.l1;
         let l = &self.layout;

@@ -23,6 +23,7 @@ pub mod closed_loop;
 pub mod design;
 pub mod error;
 pub mod expr;
+mod fast_block;
 pub mod fuzzy;
 pub mod integrate;
 pub mod l1;
@@ -36,6 +37,7 @@ pub mod reference;
 pub mod schedule;
 pub mod score;
 pub mod simulate;
+pub mod trig;
 
 #[cfg(feature = "python")]
 mod py;

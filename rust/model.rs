@@ -9,7 +9,7 @@ use crate::design::{self, Pole};
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
 use crate::l1::L1Controller;
 use crate::lti::Siso;
-use crate::multirate::MultirateSettings;
+use crate::multirate::{MultirateSettings, STARTUP_DECAYS};
 use crate::nonlinearity::{Drive, Nonlinearity};
 use crate::plant::{InputChannel, Plant, Unmodeled, MAX_N};
 use crate::projection::ProjectionSet;
@@ -308,7 +308,7 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
         IntegratorSpec::Multirate(m) => {
             validate_multirate(m)?;
             let per = ratio("integrator.macro_step", m.macro_step, m.startup_step)?;
-            let ts = m.startup_time.unwrap_or(10.0 / slowest_pole);
+            let ts = m.startup_time.unwrap_or(STARTUP_DECAYS / slowest_pole);
             (m.startup_step, "integrator.startup_step", per, ts)
         }
     };

@@ -21,8 +21,9 @@
 //! `r(t)` and the left limit `r(t + H⁻)`, so a jump of `r` takes effect exactly at the
 //! step boundary it falls on.
 
-use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
-use crate::plant::{dot, MAX_N};
+use crate::closed_loop::{by_order, ClosedLoop, State, MAX_STATE};
+use crate::fast_block::{Compact, FastBlock, Inputs};
+use crate::plant::dot;
 
 /// Settings of the multirate integrator (times in s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +40,8 @@ pub struct MultirateSettings {
     pub startup_ratio: f64,
     /// Corrector passes during start-up.
     pub startup_correctors: u32,
-    /// Length of the careful phase; `None` = `10 / |Re p|` of the slowest pole of `Am`.
+    /// Length of the careful phase; `None` = [`STARTUP_DECAYS`]` / |Re p|` of the slowest
+    /// pole of `Am`.
     pub startup_time: Option<f64>,
 }
 
@@ -47,15 +49,21 @@ impl Default for MultirateSettings {
     fn default() -> Self {
         MultirateSettings {
             macro_step: 1e-3,
-            ratio: 2.5,
+            ratio: 2.7,
             correctors: 1,
-            startup_step: 1e-4,
+            startup_step: 2e-4,
             startup_ratio: 0.25,
             startup_correctors: 1,
             startup_time: None,
         }
     }
 }
+
+/// Default length of the careful phase in time constants `1/|Re p|` of the slowest pole
+/// of `Am`. The fast mode decays at `≈ |Re p|` (the real part of its eigenvalues), so it
+/// has fallen to `e⁻⁶ ≈ 0.25 %` of its start-up amplitude when the phase ends; on the
+/// paper cases a longer phase changes `J` by less than 1e-7 (docs/PERFORMANCE.md).
+pub const STARTUP_DECAYS: f64 = 6.0;
 
 /// Most controller sub-steps in one macro step; a run needing more is far outside any
 /// sensible regime and is left to the divergence check.
@@ -146,7 +154,6 @@ impl Multirate {
     ) -> MacroOutcome {
         let h = step.h;
         let l = cl.layout;
-        let n = l.n;
         let (se, dim) = (l.slow_end, l.dim);
 
         let c0 = cl.coupling(s);
@@ -170,7 +177,6 @@ impl Multirate {
         let mut substeps = (h * self.fast_rate(cl, s) / step.ratio).ceil() as u64;
         substeps = substeps.clamp(2, MAX_SUBSTEPS);
         substeps += substeps % 2;
-        let hf = h / substeps as f64;
 
         let mut out = MacroOutcome::default();
         // Plant predictor.
@@ -178,33 +184,9 @@ impl Multirate {
         for _ in 0..step.correctors.max(1) {
             cl.slow_rhs(t + h, s, coupling[2], &mut self.slow_rate_end);
             // Controller sub-steps over the plant's Hermite interpolant.
-            let slow_end_state: State = *s;
             s[se..dim].copy_from_slice(&fast_start[se..dim]);
-            let mut peak = 0.0f64;
-            let mut x_prev = self.hermite(n, 0.0, h, &slow_end_state);
-            let mut r_prev = r_ends[0];
-            let mid = substeps / 2;
-            for j in 0..substeps {
-                let tm = (j as f64 + 0.5) * hf / h;
-                let t1 = (j + 1) as f64 * hf / h;
-                let xm = self.hermite(n, tm, h, &slow_end_state);
-                let x1 = self.hermite(n, t1, h, &slow_end_state);
-                let rm = interpolate(tm, h, r_ends);
-                let r1 = interpolate(t1, h, r_ends);
-                self.fast_rk4(
-                    cl,
-                    hf,
-                    [&x_prev[..n], &xm[..n], &x1[..n]],
-                    [r_prev, rm, r1],
-                    s,
-                );
-                peak = peak.max((cl.u_ad(s) - dot(&cl.model.plant.km[..n], &x1[..n])).abs());
-                if j + 1 == mid {
-                    coupling[1] = cl.coupling(s);
-                }
-                x_prev = x1;
-                r_prev = r1;
-            }
+            let (peak, c_mid) = self.pass(cl, h, substeps, r_ends, s);
+            coupling[1] = c_mid;
             coupling[2] = cl.coupling(s);
             out.substeps += substeps;
             out.peak_u = peak;
@@ -244,29 +226,152 @@ impl Multirate {
         }
     }
 
-    /// The plant state at `θ = τ/H ∈ [0, 1]` of the macro step from the cubic Hermite
-    /// interpolant of its end values and rates.
-    #[inline]
-    fn hermite(&self, n: usize, theta: f64, h: f64, end: &State) -> [f64; MAX_N] {
-        let w = hermite_weights(theta, h);
-        let mut x = [0.0; MAX_N];
-        for i in 0..n {
-            x[i] = w[0] * self.slow_start[i]
-                + w[1] * self.slow_rate_start[i]
-                + w[2] * end[i]
-                + w[3] * self.slow_rate_end[i];
+    /// Power-basis coefficients in `θ ∈ [0, 1]` of the plant's cubic Hermite interpolant
+    /// over a macro step of length `h`, from `slow_start` and its rate to `end[..N]` and
+    /// `slow_rate_end`. Evaluated by Horner's rule, cheaper than the Hermite basis at the
+    /// two new points of every sub-step.
+    fn plant_coefficients<const N: usize>(&self, h: f64, end: &State) -> [[f64; 4]; N] {
+        std::array::from_fn(|i| {
+            hermite_coefficients(
+                [
+                    self.slow_start[i],
+                    self.slow_rate_start[i],
+                    end[i],
+                    self.slow_rate_end[i],
+                ],
+                h,
+            )
+        })
+    }
+
+    /// Sub-steps the controller over one macro step (see [`Multirate::fast_pass`]), on the
+    /// compact block of [`crate::fast_block`] when the model has its shape.
+    fn pass(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        h: f64,
+        substeps: u64,
+        r_ends: [f64; 4],
+        s: &mut State,
+    ) -> (f64, f64) {
+        let compact = match (cl.layout.n, cl.layout.ua.is_some()) {
+            (1, true) => self.compact_pass::<1, true, 6>(cl, h, substeps, r_ends, s),
+            (2, true) => self.compact_pass::<2, true, 7>(cl, h, substeps, r_ends, s),
+            (3, true) => self.compact_pass::<3, true, 8>(cl, h, substeps, r_ends, s),
+            (4, true) => self.compact_pass::<4, true, 9>(cl, h, substeps, r_ends, s),
+            (1, false) => self.compact_pass::<1, false, 5>(cl, h, substeps, r_ends, s),
+            (2, false) => self.compact_pass::<2, false, 6>(cl, h, substeps, r_ends, s),
+            (3, false) => self.compact_pass::<3, false, 7>(cl, h, substeps, r_ends, s),
+            (4, false) => self.compact_pass::<4, false, 8>(cl, h, substeps, r_ends, s),
+            _ => None,
+        };
+        compact
+            .unwrap_or_else(|| by_order!(cl.layout.n, fast_pass, self, cl, h, substeps, r_ends, s))
+    }
+
+    /// [`Multirate::fast_pass`] on the compact block, or `None` (nothing touched) when the
+    /// model does not have its shape.
+    fn compact_pass<const N: usize, const LAG: bool, const F: usize>(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        h: f64,
+        substeps: u64,
+        r_ends: [f64; 4],
+        s: &mut State,
+    ) -> Option<(f64, f64)> {
+        let block = FastBlock::<N, LAG, F>::new(cl)?;
+        let se = cl.layout.slow_end;
+        let xc = self.plant_coefficients::<N>(h, s);
+        // kmᵀx and (Pb)ᵀx along the interpolant are cubics too.
+        let combine = |w: &[f64]| -> [f64; 4] {
+            std::array::from_fn(|p| (0..N).map(|i| w[i] * xc[i][p]).sum())
+        };
+        let km_c = combine(&cl.model.plant.km);
+        let pb_c = combine(&cl.model.l1.pb);
+        let rc = hermite_coefficients(r_ends, h);
+        let at = |theta: f64| Inputs {
+            km_x: horner(&km_c, theta),
+            pb_x: horner(&pb_c, theta),
+            x_inf: xc.iter().fold(0.0f64, |a, c| a.max(horner(c, theta).abs())),
+            r: horner(&rc, theta),
+        };
+        let mut f: Compact<F> = s[se..se + F].try_into().expect("F fast states");
+        let inv = 1.0 / substeps as f64;
+        let hf = h * inv;
+        let mid = substeps / 2;
+        let (mut peak, mut c_mid) = (0.0f64, 0.0);
+        let mut p_prev = at(0.0);
+        let mut j = 0.0f64;
+        for step in 1..=substeps {
+            let pm = at((j + 0.5) * inv);
+            let p1 = at((j + 1.0) * inv);
+            block.rk4(hf, [&p_prev, &pm, &p1], &mut f);
+            peak = peak.max((block.u_ad(&f) - p1.km_x).abs());
+            if step == mid {
+                c_mid = block.coupling(&f);
+            }
+            p_prev = p1;
+            j += 1.0;
         }
-        x
+        s[se..se + F].copy_from_slice(&f);
+        Some((peak, c_mid))
+    }
+
+    /// Sub-steps the controller over one macro step of length `h`, reading the plant
+    /// from the cubic Hermite interpolant of `slow_start` (with its rate) and `s[..n]`
+    /// (with `slow_rate_end`); `s[slow_end..]` holds the controller start state and
+    /// receives its end state. Returns the largest |u| at the sub-step ends and the
+    /// coupling signal at the middle of the step.
+    ///
+    /// Monomorphised per plant order: this loop is where the scheme spends its time.
+    fn fast_pass<const N: usize>(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        h: f64,
+        substeps: u64,
+        r_ends: [f64; 4],
+        s: &mut State,
+    ) -> (f64, f64) {
+        let xc = self.plant_coefficients::<N>(h, s);
+        let rc = hermite_coefficients(r_ends, h);
+        let km: [f64; N] = cl.model.plant.km[..N].try_into().expect("km has n entries");
+        let inv = 1.0 / substeps as f64;
+        let mid = substeps / 2;
+        let (mut peak, mut c_mid) = (0.0f64, 0.0);
+        let mut x_prev: [f64; N] = std::array::from_fn(|i| xc[i][0]);
+        let mut r_prev = rc[0];
+        let mut j = 0.0f64;
+        for step in 1..=substeps {
+            let tm = (j + 0.5) * inv;
+            let t1 = (j + 1.0) * inv;
+            let xm: [f64; N] = std::array::from_fn(|i| horner(&xc[i], tm));
+            let x1: [f64; N] = std::array::from_fn(|i| horner(&xc[i], t1));
+            let rm = horner(&rc, tm);
+            let r1 = horner(&rc, t1);
+            self.fast_rk4::<N>(cl, h * inv, [&x_prev, &xm, &x1], [r_prev, rm, r1], s);
+            let mut u = cl.u_ad(s);
+            for i in 0..N {
+                u -= km[i] * x1[i];
+            }
+            peak = peak.max(u.abs());
+            if step == mid {
+                c_mid = cl.coupling(s);
+            }
+            x_prev = x1;
+            r_prev = r1;
+            j += 1.0;
+        }
+        (peak, c_mid)
     }
 
     /// One RK4 sub-step of the fast block by `hf`, with the plant state and reference
     /// given at the start, middle and end of the sub-step.
-    #[inline]
-    fn fast_rk4(
+    #[inline(always)]
+    fn fast_rk4<const N: usize>(
         &mut self,
         cl: &ClosedLoop<'_>,
         hf: f64,
-        x: [&[f64]; 3],
+        x: [&[f64; N]; 3],
         r: [f64; 3],
         s: &mut State,
     ) {
@@ -274,19 +379,19 @@ impl Multirate {
         let half = 0.5 * hf;
         let [k1, k2, k3, k4] = &mut self.k;
         let tmp = &mut self.tmp;
-        cl.fast_rhs(s, x[0], r[0], k1);
+        cl.fast_rhs_n::<N>(s, x[0], r[0], k1);
         for i in se..dim {
             tmp[i] = s[i] + half * k1[i];
         }
-        cl.fast_rhs(tmp, x[1], r[1], k2);
+        cl.fast_rhs_n::<N>(tmp, x[1], r[1], k2);
         for i in se..dim {
             tmp[i] = s[i] + half * k2[i];
         }
-        cl.fast_rhs(tmp, x[1], r[1], k3);
+        cl.fast_rhs_n::<N>(tmp, x[1], r[1], k3);
         for i in se..dim {
             tmp[i] = s[i] + hf * k3[i];
         }
-        cl.fast_rhs(tmp, x[2], r[2], k4);
+        cl.fast_rhs_n::<N>(tmp, x[2], r[2], k4);
         let sixth = hf / 6.0;
         for i in se..dim {
             s[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
@@ -294,25 +399,20 @@ impl Multirate {
     }
 }
 
-/// The cubic Hermite interpolant of `[y₀, ẏ₀, y₁, ẏ₁]` at `θ` on an interval of length `h`.
+/// Power-basis coefficients `[c₀, c₁, c₂, c₃]` in `θ = τ/h ∈ [0, 1]` of the cubic Hermite
+/// interpolant of `[y₀, ẏ₀, y₁, ẏ₁]` on an interval of length `h`.
 #[inline]
-fn interpolate(theta: f64, h: f64, ends: [f64; 4]) -> f64 {
-    let w = hermite_weights(theta, h);
-    w[0] * ends[0] + w[1] * ends[1] + w[2] * ends[2] + w[3] * ends[3]
+fn hermite_coefficients(ends: [f64; 4], h: f64) -> [f64; 4] {
+    let [y0, d0, y1, d1] = ends;
+    let (d0, d1) = (d0 * h, d1 * h);
+    let dy = y1 - y0;
+    [y0, d0, 3.0 * dy - 2.0 * d0 - d1, -2.0 * dy + d0 + d1]
 }
 
-/// Cubic Hermite basis at `θ` for an interval of length `h`, as weights of
-/// `(y₀, ẏ₀, y₁, ẏ₁)`.
-#[inline]
-fn hermite_weights(theta: f64, h: f64) -> [f64; 4] {
-    let t2 = theta * theta;
-    let t3 = t2 * theta;
-    [
-        2.0 * t3 - 3.0 * t2 + 1.0,
-        (t3 - 2.0 * t2 + theta) * h,
-        -2.0 * t3 + 3.0 * t2,
-        (t3 - t2) * h,
-    ]
+/// `c₀ + θ(c₁ + θ(c₂ + θ c₃))`.
+#[inline(always)]
+fn horner(c: &[f64; 4], theta: f64) -> f64 {
+    c[0] + theta * (c[1] + theta * (c[2] + theta * c[3]))
 }
 
 #[cfg(test)]
@@ -363,6 +463,70 @@ mod tests {
                 "case {case}: no convergence {errs:?}"
             );
         }
+    }
+
+    /// The compact block and the general right-hand side sub-step the same controller:
+    /// from a state on the trajectory, one pass of each agrees to rounding.
+    #[test]
+    fn compact_block_matches_the_general_path() {
+        use crate::plant::InputChannel;
+        let mut checked = 0;
+        for (case, channel) in [
+            (1, None),
+            (2, None),
+            (1, Some(InputChannel::Identity)),
+            (2, Some(InputChannel::Gain(0.8))),
+        ] {
+            let mut spec = ModelSpec::paper(case).unwrap();
+            if let Some(ch) = channel {
+                spec.plant.channel = ch;
+            }
+            let model = Model::new(&spec).unwrap();
+            let cl = ClosedLoop::new(&model, 13.0);
+            // Drive the loop for 50 ms with RK4 to reach a state with everything moving.
+            let mut s = cl.initial_state();
+            let mut rk = crate::integrate::Rk4::<MAX_STATE>::default();
+            for i in 0..5000 {
+                rk.step(&cl, i as f64 * 1e-5, 1e-5, &mut s);
+            }
+            let (t, h) = (0.05, 1e-3);
+            let mut mr = Multirate::new(&cl);
+            // Plant end state and rates as the macro step would have them.
+            let se = cl.layout.slow_end;
+            mr.slow_start[..se].copy_from_slice(&s[..se]);
+            cl.slow_rhs(t, &s, cl.coupling(&s), &mut mr.slow_rate_start);
+            let mut end = s;
+            let rate = mr.slow_rate_start;
+            for i in 0..se {
+                end[i] += h * rate[i];
+            }
+            cl.slow_rhs(t + h, &end, cl.coupling(&end), &mut mr.slow_rate_end);
+            let (ra, dra) = model.reference.eval(t);
+            let (rb, drb) = model.reference.eval_left(t + h);
+            let r_ends = [ra, dra, rb, drb];
+
+            let (mut a, mut b) = (end, end);
+            let compact = mr
+                .compact_pass::<2, true, 7>(&cl, h, 16, r_ends, &mut a)
+                .or_else(|| mr.compact_pass::<2, false, 6>(&cl, h, 16, r_ends, &mut a))
+                .expect("the paper shapes are compact");
+            let general = mr.fast_pass::<2>(&cl, h, 16, r_ends, &mut b);
+            let scale = a[..cl.layout.dim]
+                .iter()
+                .fold(1.0f64, |m, v| m.max(v.abs()));
+            for i in 0..cl.layout.dim {
+                assert!(
+                    (a[i] - b[i]).abs() <= 1e-12 * scale,
+                    "case {case} {channel:?}: state {i}: {} vs {}",
+                    a[i],
+                    b[i]
+                );
+            }
+            assert!((compact.0 - general.0).abs() <= 1e-12 * general.0.abs().max(1.0));
+            assert!((compact.1 - general.1).abs() <= 1e-12 * general.1.abs().max(1.0));
+            checked += 1;
+        }
+        assert_eq!(checked, 4);
     }
 
     #[test]

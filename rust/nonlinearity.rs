@@ -13,6 +13,7 @@
 
 use crate::error::{check_all_finite, CoreError, Result};
 use crate::expr::Expr;
+use crate::trig;
 
 /// Field names used in errors (they match the Python scenario and the TOML keys).
 const F_FIELD: &str = "plant.nonlinearity";
@@ -81,19 +82,19 @@ impl Nonlinearity {
             Nonlinearity::Linear(w) => w.iter().zip(x).map(|(a, b)| a * b).sum(),
             Nonlinearity::Paper1 => {
                 let (x1, x2) = (x[0], x[1]);
-                let (s1, c2) = ((x1 * x1).sin(), (x2 * x2).cos());
+                let (s1, c2) = (trig::sin(x1 * x1), trig::cos(x2 * x2));
                 2.0 * x1 * x1 + 2.0 * x2 * x2 + x1 * s1 + x2 * c2
             }
             Nonlinearity::Paper2 => {
                 let (x1, x2) = (x[0], x[1]);
-                let (s03, c03) = (0.3 * t).sin_cos();
-                let (s035, c035) = (0.35 * t).sin_cos();
-                let (s04, c04) = (0.4 * t).sin_cos();
+                let (s03, c03) = trig::sin_cos(0.3 * t);
+                let (s035, c035) = trig::sin_cos(0.35 * t);
+                let (s04, c04) = trig::sin_cos(0.4 * t);
                 (s04 + 1.0) * x1 * x1
                     + (2.0 * c035 + 0.5) * x2 * x2
-                    + (s03 + 0.3) * x1 * (x1 * x1).sin()
+                    + (s03 + 0.3) * x1 * trig::sin(x1 * x1)
                     + s035 * c04
-                    + 0.5 * x2 * (x2 * x2 + 0.5 * c03).cos()
+                    + 0.5 * x2 * trig::cos(x2 * x2 + 0.5 * c03)
                     + s03 * c04 * z * z
             }
             Nonlinearity::Expr(e) => e.eval(x, z, t, u),
@@ -144,7 +145,7 @@ impl Drive {
     pub fn eval(&self, x: &[f64], t: f64) -> f64 {
         match self {
             Drive::Linear(g) => g.iter().zip(x).map(|(a, b)| a * b).sum(),
-            Drive::Paper2 => x[0] * (0.2 * t).sin() + x[1],
+            Drive::Paper2 => x[0] * trig::sin(0.2 * t) + x[1],
             Drive::Expr(e) => e.eval(x, 0.0, t, 0.0),
         }
     }

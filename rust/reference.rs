@@ -4,6 +4,7 @@
 
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
 use crate::expr::Expr;
+use crate::trig;
 
 /// A reference signal with an exact derivative.
 #[derive(Debug, Clone, PartialEq)]
@@ -325,7 +326,7 @@ impl Reference {
                 phase,
                 offset,
             } => {
-                let (s, c) = (omega * t + phase).sin_cos();
+                let (s, c) = trig::sin_cos(omega * t + phase);
                 (offset + amplitude * c, -amplitude * omega * s)
             }
             Reference::Sine {
@@ -334,7 +335,7 @@ impl Reference {
                 phase,
                 offset,
             } => {
-                let (s, c) = (omega * t + phase).sin_cos();
+                let (s, c) = trig::sin_cos(omega * t + phase);
                 (offset + amplitude * s, amplitude * omega * c)
             }
             Reference::Step { value, start } => (if t >= *start { *value } else { 0.0 }, 0.0),
@@ -371,7 +372,7 @@ fn square_wave(t: f64, period: f64, rise: f64) -> (f64, f64) {
         return (new, 0.0);
     }
     let a = std::f64::consts::PI * into / rise;
-    let (s, c) = a.sin_cos();
+    let (s, c) = trig::sin_cos(a);
     // From -new to new along (1 − cos)/2.
     (
         -new + new * (1.0 - c),

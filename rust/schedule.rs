@@ -48,8 +48,9 @@ impl<'a> Scheduler<'a> {
         matches!(self.schedule, GainSchedule::Fixed)
     }
 
-    /// The gain for tracking error `e` and its rate `de`.
-    pub fn gain(&mut self, e: f64, de: f64) -> GainDecision {
+    /// The gain for tracking error `e` and its rate, computed by `de` only when the
+    /// fuzzy system is consulted (`|e| > ke`): it costs a plant evaluation.
+    pub fn gain(&mut self, e: f64, de: impl FnOnce() -> f64) -> GainDecision {
         let fixed = GainDecision {
             k: self.spec.k_fixed,
             no_rule: false,
@@ -62,7 +63,7 @@ impl<'a> Scheduler<'a> {
             return fixed;
         }
         let e_n = (self.spec.kp * e.abs()).min(1.0);
-        let de_n = (self.spec.kd * de.abs()).min(1.0);
+        let de_n = (self.spec.kd * de().abs()).min(1.0);
         match sys.evaluate(&[e_n, de_n], ws) {
             Some(k) => GainDecision { k, no_rule: false },
             None => GainDecision {

@@ -117,11 +117,12 @@ pub fn simulate(
         if fuzzy && i % timing.ticks_per_gain == 0 && i < timing.n_ticks {
             // ė = ṙ − c ẋ from the model itself, at the update instant; ẋ is the plant
             // (slow) half of the right-hand side.
-            cl.slow_rhs(t, &s, cl.coupling(&s), &mut scratch);
             let (r, dr) = model.reference.eval(t);
             let e = r - model.plant.output(&s[..n]);
-            let de = dr - dot(&model.plant.c[..n], &scratch[..n]);
-            let d = sched.gain(e, de);
+            let d = sched.gain(e, || {
+                cl.slow_rhs(t, &s, cl.coupling(&s), &mut scratch);
+                dr - dot(&model.plant.c[..n], &scratch[..n])
+            });
             cl.k = d.k;
             no_rule += d.no_rule as u64;
             updates += 1;

@@ -314,7 +314,7 @@ class Integrator:
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
     ``kind="multirate"``: the plant on RK4 macro steps of ``macro_step`` s, the fast
     adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors`` passes;
-    during the first ``startup_time`` s (default ``10/|Re p|``) and after a reference step,
+    during the first ``startup_time`` s (default ``6/|Re p|``) and after a reference step,
     macro steps of ``startup_step`` s with ``startup_ratio`` and ``startup_correctors``.
     The plant's macro step must stay small against its fastest pole: ``|p|·macro_step``
     about 0.02 (1e-3 s for poles −21, 2e-4 s for −84). Agrees with stiff-solver references
@@ -323,9 +323,9 @@ class Integrator:
 
     kind: Literal["rk4", "multirate"] = "rk4"
     macro_step: float = 1e-3
-    ratio: float = 2.5
+    ratio: float = 2.7
     correctors: int = 1
-    startup_step: float = 1e-4
+    startup_step: float = 2e-4
     startup_ratio: float = 0.25
     startup_correctors: int = 1
     startup_time: float | None = None

@@ -17,6 +17,7 @@ use std::collections::HashMap;
 
 use super::parser::{BinOp, Func, Node, Var};
 use crate::plant::MAX_N;
+use crate::trig;
 
 /// Largest register file (a power of two: indices are masked with `size − 1`). Each
 /// tape runs on the smallest of 16, 32 or 64 registers that holds it, so the file that is
@@ -389,8 +390,8 @@ fn max_nan(a: f64, b: f64) -> f64 {
 #[inline]
 pub fn apply_func(f: Func, x: f64) -> f64 {
     match f {
-        Func::Sin => x.sin(),
-        Func::Cos => x.cos(),
+        Func::Sin => trig::sin(x),
+        Func::Cos => trig::cos(x),
         Func::Tan => x.tan(),
         Func::Exp => x.exp(),
         Func::Log => x.ln(),
@@ -459,7 +460,7 @@ impl Tape {
                 Op::Square => a * a,
                 Op::Func(f) => apply_func(f, a),
                 Op::SinCos => {
-                    let (sin, cos) = a.sin_cos();
+                    let (sin, cos) = trig::sin_cos(a);
                     r[ins.b as usize & mask] = cos;
                     sin
                 }
