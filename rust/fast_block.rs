@@ -32,15 +32,17 @@ pub(crate) struct Inputs {
     pub pb_x: f64,
     /// `‖x‖∞`.
     pub x_inf: f64,
-    /// Reference `r`.
-    pub r: f64,
+    /// `kg · r`, the reference scaled by the feedforward gain.
+    pub kg_r: f64,
 }
 
 /// The controller block's constants for plant order `N`, with (`LAG`) or without an
 /// input-lag state; `F` is the length of its state (sized exactly, so that no padding is
-/// initialised or copied in the inner loop).
+/// initialised or copied in the inner loop). `CANON`: `Am` and `b` are in controllable
+/// canonical form (rows `0..N−1` of `Am` shift, `b = b_N e_N`, as in the paper), so the
+/// predictor's first `N − 1` rates are plain copies instead of dot products with zeros.
 #[derive(Debug, Clone)]
-pub(crate) struct FastBlock<const N: usize, const LAG: bool, const F: usize> {
+pub(crate) struct FastBlock<const N: usize, const LAG: bool, const CANON: bool, const F: usize> {
     am: [[f64; N]; N],
     b: [f64; N],
     pb: [f64; N],
@@ -51,10 +53,11 @@ pub(crate) struct FastBlock<const N: usize, const LAG: bool, const F: usize> {
     c_d: f64,
     a_d: f64,
     k: f64,
-    kg: f64,
 }
 
-impl<const N: usize, const LAG: bool, const F: usize> FastBlock<N, LAG, F> {
+impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
+    FastBlock<N, LAG, CANON, F>
+{
     /// Offset of `x̂`.
     const X: usize = LAG as usize;
     /// Offset of ω̂ (θ̂, σ̂ follow).
@@ -63,7 +66,8 @@ impl<const N: usize, const LAG: bool, const F: usize> FastBlock<N, LAG, F> {
     const XI: usize = Self::E + 3;
 
     /// The block of `cl`, or `None` when its shape is not the compact one (filter order
-    /// other than 1, or a plant order, channel or length other than `N`, `LAG`, `F`).
+    /// other than 1, or a plant order, channel, form or length other than `N`, `LAG`,
+    /// `CANON`, `F`).
     pub fn new(cl: &ClosedLoop<'_>) -> Option<Self> {
         let m = cl.model;
         if F != Self::XI + 1 || cl.layout.dim - cl.layout.slow_end != F {
@@ -78,6 +82,12 @@ impl<const N: usize, const LAG: bool, const F: usize> FastBlock<N, LAG, F> {
         if m.plant.n != N {
             return None;
         }
+        let canonical = (0..N - 1).all(|i| {
+            m.plant.b[i] == 0.0 && (0..N).all(|j| m.l1.am[i][j] == f64::from(u8::from(j == i + 1)))
+        });
+        if CANON && !canonical {
+            return None;
+        }
         Some(FastBlock {
             am: std::array::from_fn(|i| std::array::from_fn(|j| m.l1.am[i][j])),
             b: std::array::from_fn(|i| m.plant.b[i]),
@@ -88,7 +98,6 @@ impl<const N: usize, const LAG: bool, const F: usize> FastBlock<N, LAG, F> {
             c_d,
             a_d,
             k: cl.k,
-            kg: m.l1.kg,
         })
     }
 
@@ -123,18 +132,27 @@ impl<const N: usize, const LAG: bool, const F: usize> FastBlock<N, LAG, F> {
         }
         let (w, th, sg) = (f[e], f[e + 1], f[e + 2]);
         let eta = w * u_ad + th * p.x_inf + sg;
-        for i in 0..N {
+        let first = if CANON {
+            for i in 0..N - 1 {
+                d[x + i] = f[x + i + 1];
+            }
+            N - 1
+        } else {
+            0
+        };
+        for i in first..N {
             let mut v = self.b[i] * eta;
             for j in 0..N {
                 v += self.am[i][j] * f[x + j];
             }
             d[x + i] = v;
         }
-        let g = self.gamma;
-        d[e] = g * self.sets[0].project(w, -xt_pb * u_ad);
-        d[e + 1] = g * self.sets[1].project(th, -xt_pb * p.x_inf);
-        d[e + 2] = g * self.sets[2].project(sg, -xt_pb);
-        d[xi] = -self.k * (eta - self.kg * p.r) - self.a_d * f[xi];
+        // Γ·Proj(p, y) = Proj(p, Γ·y) for Γ > 0: scale once instead of three times.
+        let gy = self.gamma * xt_pb;
+        d[e] = self.sets[0].project(w, -gy * u_ad);
+        d[e + 1] = self.sets[1].project(th, -gy * p.x_inf);
+        d[e + 2] = self.sets[2].project(sg, -gy);
+        d[xi] = -self.k * (eta - p.kg_r) - self.a_d * f[xi];
     }
 
     /// One classical RK4 step of length `h` with the inputs at its start, middle and end.

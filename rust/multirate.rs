@@ -174,7 +174,11 @@ impl Multirate {
         };
 
         let fast_start: State = *s;
-        let mut substeps = (h * self.fast_rate(cl, s) / step.ratio).ceil() as u64;
+        let wanted = (h * self.fast_rate(cl, s) / step.ratio).min(MAX_SUBSTEPS as f64);
+        // Rounded up without a call to `ceil` (not an instruction on baseline x86-64);
+        // a NaN rate gives 0 here and the clamp below.
+        let mut substeps = wanted as u64;
+        substeps += u64::from((substeps as f64) < wanted);
         substeps = substeps.clamp(2, MAX_SUBSTEPS);
         substeps += substeps % 2;
 
@@ -255,23 +259,22 @@ impl Multirate {
         s: &mut State,
     ) -> (f64, f64) {
         let compact = match (cl.layout.n, cl.layout.ua.is_some()) {
-            (1, true) => self.compact_pass::<1, true, 6>(cl, h, substeps, r_ends, s),
-            (2, true) => self.compact_pass::<2, true, 7>(cl, h, substeps, r_ends, s),
-            (3, true) => self.compact_pass::<3, true, 8>(cl, h, substeps, r_ends, s),
-            (4, true) => self.compact_pass::<4, true, 9>(cl, h, substeps, r_ends, s),
-            (1, false) => self.compact_pass::<1, false, 5>(cl, h, substeps, r_ends, s),
-            (2, false) => self.compact_pass::<2, false, 6>(cl, h, substeps, r_ends, s),
-            (3, false) => self.compact_pass::<3, false, 7>(cl, h, substeps, r_ends, s),
-            (4, false) => self.compact_pass::<4, false, 8>(cl, h, substeps, r_ends, s),
+            (1, true) => self.compact_any::<1, true, 6>(cl, h, substeps, r_ends, s),
+            (2, true) => self.compact_any::<2, true, 7>(cl, h, substeps, r_ends, s),
+            (3, true) => self.compact_any::<3, true, 8>(cl, h, substeps, r_ends, s),
+            (4, true) => self.compact_any::<4, true, 9>(cl, h, substeps, r_ends, s),
+            (1, false) => self.compact_any::<1, false, 5>(cl, h, substeps, r_ends, s),
+            (2, false) => self.compact_any::<2, false, 6>(cl, h, substeps, r_ends, s),
+            (3, false) => self.compact_any::<3, false, 7>(cl, h, substeps, r_ends, s),
+            (4, false) => self.compact_any::<4, false, 8>(cl, h, substeps, r_ends, s),
             _ => None,
         };
         compact
             .unwrap_or_else(|| by_order!(cl.layout.n, fast_pass, self, cl, h, substeps, r_ends, s))
     }
 
-    /// [`Multirate::fast_pass`] on the compact block, or `None` (nothing touched) when the
-    /// model does not have its shape.
-    fn compact_pass<const N: usize, const LAG: bool, const F: usize>(
+    /// [`Multirate::compact_pass`] in canonical form if the model has it, else general.
+    fn compact_any<const N: usize, const LAG: bool, const F: usize>(
         &mut self,
         cl: &ClosedLoop<'_>,
         h: f64,
@@ -279,21 +282,39 @@ impl Multirate {
         r_ends: [f64; 4],
         s: &mut State,
     ) -> Option<(f64, f64)> {
-        let block = FastBlock::<N, LAG, F>::new(cl)?;
+        self.compact_pass::<N, LAG, true, F>(cl, h, substeps, r_ends, s)
+            .or_else(|| self.compact_pass::<N, LAG, false, F>(cl, h, substeps, r_ends, s))
+    }
+
+    /// [`Multirate::fast_pass`] on the compact block, or `None` (nothing touched) when the
+    /// model does not have its shape.
+    fn compact_pass<const N: usize, const LAG: bool, const CANON: bool, const F: usize>(
+        &mut self,
+        cl: &ClosedLoop<'_>,
+        h: f64,
+        substeps: u64,
+        r_ends: [f64; 4],
+        s: &mut State,
+    ) -> Option<(f64, f64)> {
+        let block = FastBlock::<N, LAG, CANON, F>::new(cl)?;
         let se = cl.layout.slow_end;
         let xc = self.plant_coefficients::<N>(h, s);
-        // kmᵀx and (Pb)ᵀx along the interpolant are cubics too.
-        let combine = |w: &[f64]| -> [f64; 4] {
-            std::array::from_fn(|p| (0..N).map(|i| w[i] * xc[i][p]).sum())
-        };
-        let km_c = combine(&cl.model.plant.km);
-        let pb_c = combine(&cl.model.l1.pb);
         let rc = hermite_coefficients(r_ends, h);
-        let at = |theta: f64| Inputs {
-            km_x: horner(&km_c, theta),
-            pb_x: horner(&pb_c, theta),
-            x_inf: xc.iter().fold(0.0f64, |a, c| a.max(horner(c, theta).abs())),
-            r: horner(&rc, theta),
+        let (km, pb, kg) = (&cl.model.plant.km, &cl.model.l1.pb, cl.model.l1.kg);
+        let at = |theta: f64| {
+            let x: [f64; N] = std::array::from_fn(|i| horner(&xc[i], theta));
+            let (mut km_x, mut pb_x, mut x_inf) = (0.0, 0.0, 0.0f64);
+            for i in 0..N {
+                km_x += km[i] * x[i];
+                pb_x += pb[i] * x[i];
+                x_inf = x_inf.max(x[i].abs());
+            }
+            Inputs {
+                km_x,
+                pb_x,
+                x_inf,
+                kg_r: kg * horner(&rc, theta),
+            }
         };
         let mut f: Compact<F> = s[se..se + F].try_into().expect("F fast states");
         let inv = 1.0 / substeps as f64;
@@ -505,28 +526,43 @@ mod tests {
             let (rb, drb) = model.reference.eval_left(t + h);
             let r_ends = [ra, dra, rb, drb];
 
-            let (mut a, mut b) = (end, end);
-            let compact = mr
-                .compact_pass::<2, true, 7>(&cl, h, 16, r_ends, &mut a)
-                .or_else(|| mr.compact_pass::<2, false, 6>(&cl, h, 16, r_ends, &mut a))
-                .expect("the paper shapes are compact");
+            let mut b = end;
             let general = mr.fast_pass::<2>(&cl, h, 16, r_ends, &mut b);
-            let scale = a[..cl.layout.dim]
-                .iter()
-                .fold(1.0f64, |m, v| m.max(v.abs()));
-            for i in 0..cl.layout.dim {
-                assert!(
-                    (a[i] - b[i]).abs() <= 1e-12 * scale,
-                    "case {case} {channel:?}: state {i}: {} vs {}",
-                    a[i],
-                    b[i]
-                );
+            // The canonical-form and the general compact block, each against the general
+            // right-hand side.
+            for canon in [true, false] {
+                let mut a = end;
+                let lag = cl.layout.ua.is_some();
+                let compact = match (canon, lag) {
+                    (true, true) => mr.compact_pass::<2, true, true, 7>(&cl, h, 16, r_ends, &mut a),
+                    (false, true) => {
+                        mr.compact_pass::<2, true, false, 7>(&cl, h, 16, r_ends, &mut a)
+                    }
+                    (true, false) => {
+                        mr.compact_pass::<2, false, true, 6>(&cl, h, 16, r_ends, &mut a)
+                    }
+                    (false, false) => {
+                        mr.compact_pass::<2, false, false, 6>(&cl, h, 16, r_ends, &mut a)
+                    }
+                }
+                .expect("the paper shapes are compact");
+                let scale = a[..cl.layout.dim]
+                    .iter()
+                    .fold(1.0f64, |m, v| m.max(v.abs()));
+                for i in 0..cl.layout.dim {
+                    assert!(
+                        (a[i] - b[i]).abs() <= 1e-12 * scale,
+                        "case {case} {channel:?} canon {canon}: state {i}: {} vs {}",
+                        a[i],
+                        b[i]
+                    );
+                }
+                assert!((compact.0 - general.0).abs() <= 1e-12 * general.0.abs().max(1.0));
+                assert!((compact.1 - general.1).abs() <= 1e-12 * general.1.abs().max(1.0));
+                checked += 1;
             }
-            assert!((compact.0 - general.0).abs() <= 1e-12 * general.0.abs().max(1.0));
-            assert!((compact.1 - general.1).abs() <= 1e-12 * general.1.abs().max(1.0));
-            checked += 1;
         }
-        assert_eq!(checked, 4);
+        assert_eq!(checked, 8);
     }
 
     #[test]

@@ -111,10 +111,14 @@ pub fn simulate(
     let (mut steps, mut substeps) = (0u64, 0u64);
     let fuzzy = !sched.is_fixed();
 
+    // The next gain update and sample, as tick counters: integer division per macro step
+    // is a visible share of the loop's overhead.
+    let (mut next_gain, mut next_sample) = (0u64, 0u64);
     let mut i = 0u64;
     loop {
         let t = i as f64 * tick;
-        if fuzzy && i % timing.ticks_per_gain == 0 && i < timing.n_ticks {
+        if fuzzy && i == next_gain && i < timing.n_ticks {
+            next_gain += timing.ticks_per_gain;
             // ė = ṙ − c ẋ from the model itself, at the update instant; ẋ is the plant
             // (slow) half of the right-hand side.
             let (r, dr) = model.reference.eval(t);
@@ -127,7 +131,8 @@ pub fn simulate(
             no_rule += d.no_rule as u64;
             updates += 1;
         }
-        if i % timing.ticks_per_sample == 0 {
+        if i == next_sample {
+            next_sample += timing.ticks_per_sample;
             let (r, _) = model.reference.eval(t);
             let y = model.plant.output(&s[..n]);
             let u_ad = cl.u_ad(&s);
@@ -155,11 +160,9 @@ pub fn simulate(
         let careful = careful_windows.iter().any(|&(a, b)| i >= a && i < b);
         let mut span = if careful { 1 } else { timing.ticks_per_step };
         // Never step across a sample, a gain update or the end of the horizon.
-        span = span
-            .min(timing.ticks_per_sample - i % timing.ticks_per_sample)
-            .min(timing.n_ticks - i);
+        span = span.min(next_sample - i).min(timing.n_ticks - i);
         if fuzzy {
-            span = span.min(timing.ticks_per_gain - i % timing.ticks_per_gain);
+            span = span.min(next_gain - i);
         }
         let peak_u = match &mut stepper {
             Stepper::Rk4(rk) => {
