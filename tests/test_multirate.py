@@ -117,3 +117,25 @@ def test_reference_step_mid_run_matches_rk4():
         a, b = f.simulate(rk4, gain), f.simulate(mr, gain)
         assert not a.diverged and not b.diverged
         assert b.cost == pytest.approx(a.cost, rel=rel)
+
+
+@pytest.mark.parametrize(
+    ("num", "den"),
+    [
+        ((1.0,), (1.0, 2.0)),  # first order, not an integrator: the compact block with a pole
+        ((100.0,), (1.0, 100.0, 0.0)),  # second order: the general right-hand side
+        ((1.0, 50.0), (1.0, 70.0, 0.0)),  # second order with a zero
+    ],
+)
+@pytest.mark.parametrize("case", [1, 2])
+def test_other_filters_agree_with_fine_rk4(num, den, case):
+    # The sub-step loop has a compact path for first-order filters and falls back to the
+    # general right-hand side otherwise; both must track RK4 at half its reference step.
+    base = f.paper_scenario(case, t_end=2.0)
+    sc = dataclasses.replace(base, l1=dataclasses.replace(base.l1, filter_num=num, filter_den=den))
+    rk4 = f.simulate(dataclasses.replace(sc, dt=5e-6), f.PAPER_REFERENCE_PARAMS)
+    mr = f.simulate(
+        dataclasses.replace(sc, integrator=f.Integrator(kind="multirate")), f.PAPER_REFERENCE_PARAMS
+    )
+    assert not rk4.diverged and not mr.diverged
+    assert mr.cost == pytest.approx(rk4.cost, rel=1e-7)
