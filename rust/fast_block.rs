@@ -8,9 +8,9 @@
 //! constants by value and its state in a small array whose layout is known at compile
 //! time (plant order `N`, lag or not), so every loop unrolls and nothing is bounds-checked.
 //!
-//! The plant enters the block only through `kmᵀx`, `Pbᵀx` and `‖x‖∞`; the first two are
-//! cubic in the macro-step time along the plant's Hermite interpolant, so they are
-//! interpolated directly.
+//! The plant enters the block only through `kmᵀx`, `Pbᵀx` and `‖x‖∞` ([`Inputs`]), formed
+//! once per instant from the interpolated plant state and shared by the RK4 stages that
+//! read the same instant.
 //!
 //! [`ClosedLoop::fast_rhs`]: crate::closed_loop::ClosedLoop::fast_rhs
 

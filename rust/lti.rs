@@ -91,13 +91,13 @@ impl Siso {
         Siso::from_tf("filter", &[1.0], &[1.0, 0.0], true).expect("1/s is valid")
     }
 
-    /// Number of states.
     /// `(c, a)` of a strictly proper first-order block `c/(s + a)` (output `c ξ`,
     /// `ξ̇ = v − a ξ`), or `None` for any other shape.
     pub fn first_order(&self) -> Option<(f64, f64)> {
         (self.order == 1 && self.feedthrough == 0.0).then_some((self.num[0], self.den[0]))
     }
 
+    /// Number of states.
     pub fn order(&self) -> usize {
         self.order
     }

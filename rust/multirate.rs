@@ -174,11 +174,17 @@ impl Multirate {
         };
 
         let fast_start: State = *s;
-        let wanted = (h * self.fast_rate(cl, s) / step.ratio).min(MAX_SUBSTEPS as f64);
-        // Rounded up without a call to `ceil` (not an instruction on baseline x86-64);
-        // a NaN rate gives 0 here and the clamp below.
-        let mut substeps = wanted as u64;
-        substeps += u64::from((substeps as f64) < wanted);
+        let wanted = h * self.fast_rate(cl, s) / step.ratio;
+        // Rounded up without a call to `ceil` (not an instruction on baseline x86-64). A
+        // non-finite rate (a diverging state) gets the minimum; the divergence check after
+        // the step ends the run.
+        let mut substeps = if wanted.is_finite() {
+            let w = wanted.min(MAX_SUBSTEPS as f64);
+            let whole = w as u64;
+            whole + u64::from((whole as f64) < w)
+        } else {
+            0
+        };
         substeps = substeps.clamp(2, MAX_SUBSTEPS);
         substeps += substeps % 2;
 
