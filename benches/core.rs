@@ -5,13 +5,13 @@ use std::hint::black_box;
 use std::sync::atomic::AtomicBool;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fuzzy_l1::batch::{cost_batch, paper_schedules};
-use fuzzy_l1::closed_loop::{ClosedLoop, MAX_STATE};
 use fuzzy_l1::fuzzy::{paper_system, PAPER_REFERENCE_PARAMS};
+use fuzzy_l1::integrate::closed_loop::{ClosedLoop, MAX_STATE};
 use fuzzy_l1::integrate::Rk4;
-use fuzzy_l1::model::IntegratorSpec;
-use fuzzy_l1::multirate::MultirateSettings;
-use fuzzy_l1::{simulate, GainSchedule, Model, ModelSpec};
+use fuzzy_l1::{
+    cost_batch, paper_schedules, simulate, GainSchedule, IntegratorSpec, Model, ModelSpec,
+    MultirateSettings,
+};
 
 fn model(case: u32, t_end: f64) -> Model {
     let mut spec = ModelSpec::paper(case).expect("paper case");

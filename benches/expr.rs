@@ -8,7 +8,9 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fuzzy_l1::expr::{Context, Expr};
-use fuzzy_l1::nonlinearity::{Drive, Nonlinearity, PAPER1_EXPR, PAPER2_DRIVE_EXPR, PAPER2_EXPR};
+use fuzzy_l1::model::nonlinearity::{
+    Drive, Nonlinearity, PAPER1_EXPR, PAPER2_DRIVE_EXPR, PAPER2_EXPR,
+};
 use fuzzy_l1::{simulate, GainSchedule, Model, ModelSpec};
 
 fn spec(case: u32, expression: bool) -> ModelSpec {

@@ -18,31 +18,26 @@
 // Small fixed-size state vectors are updated index by index across several arrays.
 #![allow(clippy::needless_range_loop)]
 
-pub mod batch;
-pub mod closed_loop;
-pub mod design;
+// Layers, lowest first; a module uses only its own layer or lower ones (checked by
+// `layer_rules`): L0 `error`, `num`; L1 `expr`, `fuzzy`, `control`; L2 `model`;
+// L3 `integrate`; L4 `run`; L5 `py`.
+pub mod control;
 pub mod error;
 pub mod expr;
-mod fast_block;
 pub mod fuzzy;
 pub mod integrate;
-pub mod l1;
-pub mod lti;
 pub mod model;
-pub mod multirate;
-pub mod nonlinearity;
-pub mod plant;
-pub mod projection;
-pub mod reference;
-pub mod schedule;
-pub mod score;
-pub mod simulate;
-pub mod trig;
+pub mod num;
+pub mod run;
 
 #[cfg(feature = "python")]
 mod py;
 
+#[cfg(test)]
+mod layer_rules;
+
 pub use error::{CoreError, Result};
-pub use model::{Model, ModelSpec};
-pub use schedule::GainSchedule;
-pub use simulate::{simulate, SimOutcome, Trajectory};
+pub use model::schedule::GainSchedule;
+pub use model::{IntegratorSpec, Model, ModelSpec, MultirateSettings};
+pub use run::batch::{cost_batch, paper_schedules};
+pub use run::simulate::{simulate, SimOutcome, Trajectory};

@@ -8,7 +8,8 @@
 //! Non-smooth functions get their a.e. derivative: `abs' = sign`, `sign' = 0`, and
 //! `min(a, b)' = (a' + b')/2 − sign(a − b)(a' − b')/2` (the average of both at a tie).
 
-use super::parser::{BinOp, Func, Node, Var};
+use super::parser::{BinOp, Func, Node};
+use super::vars::Var;
 
 fn num(v: f64) -> Node {
     Node::Num(v)

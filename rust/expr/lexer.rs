@@ -1,7 +1,7 @@
 //! Tokens of the expression language, each with its byte offset in the source (for error
 //! messages that point at the offending character).
 
-use super::ExprError;
+use super::error::ExprError;
 
 /// One token.
 #[derive(Debug, Clone, PartialEq)]

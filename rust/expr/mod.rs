@@ -17,99 +17,16 @@
 //! `min max` (two or more). See docs/EXPRESSIONS.md for semantics and the design choice.
 
 mod diff;
+mod error;
 mod lexer;
 mod parser;
 mod tape;
+mod vars;
 
-use std::fmt;
-
-use crate::error::CoreError;
-
-pub use parser::{BinOp, Func, Node, Var};
+pub use error::ExprError;
+pub use parser::{BinOp, Func, Node};
 pub use tape::{Ins, Op, Tape};
-
-/// Which signal an expression defines, and so which variables it may read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Context {
-    /// The plant nonlinearity `f(x, z, t, u)`.
-    Plant,
-    /// The unmodeled block's input `v(x, t)`.
-    Drive,
-    /// The reference `r(t)` (or its rate).
-    Reference,
-}
-
-impl Context {
-    pub(crate) fn allows(self, v: Var) -> bool {
-        match self {
-            Context::Plant => true,
-            Context::Drive => matches!(v, Var::X(_) | Var::T),
-            Context::Reference => matches!(v, Var::T),
-        }
-    }
-
-    pub(crate) fn allowed(self) -> &'static str {
-        match self {
-            Context::Plant => "x1..xn, z, t, u",
-            Context::Drive => "x1..xn, t",
-            Context::Reference => "t",
-        }
-    }
-
-    pub(crate) fn what(self) -> &'static str {
-        match self {
-            Context::Plant => "the nonlinearity f(x, z, t, u)",
-            Context::Drive => "the drive v(x, t)",
-            Context::Reference => "a reference r(t)",
-        }
-    }
-}
-
-/// A compile error, with the byte offset of the offending character in `source`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExprError {
-    pub source: String,
-    pub pos: usize,
-    pub message: String,
-}
-
-impl ExprError {
-    pub(crate) fn new(source: &str, pos: usize, message: String) -> Self {
-        ExprError {
-            source: source.to_string(),
-            pos,
-            message,
-        }
-    }
-
-    /// 1-based character column of the error (what an editor shows).
-    pub fn column(&self) -> usize {
-        let pos = self.pos.min(self.source.len());
-        self.source[..pos].chars().count() + 1
-    }
-
-    /// As a core error about `field`.
-    pub fn into_core(self, field: &str) -> CoreError {
-        CoreError::Invalid {
-            field: field.to_string(),
-            reason: self.to_string(),
-        }
-    }
-}
-
-impl fmt::Display for ExprError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} at column {} of {:?}",
-            self.message,
-            self.column(),
-            self.source
-        )
-    }
-}
-
-impl std::error::Error for ExprError {}
+pub use vars::{Context, Var};
 
 /// A compiled expression. Cheap to evaluate, immutable, `Send + Sync`.
 #[derive(Debug, Clone)]
@@ -160,7 +77,7 @@ impl Expr {
                 format!(
                     "needs {temps} intermediate values at once (at most {}): split it into \
                      simpler terms",
-                    tape::REGS - crate::plant::MAX_N - 3
+                    tape::REGS - crate::num::MAX_N - 3
                 ),
             )
         })?;

@@ -13,19 +13,9 @@
 
 use std::fmt;
 
+use super::error::ExprError;
 use super::lexer::{Tok, Token};
-use super::{Context, ExprError};
-
-/// A variable the expression reads.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Var {
-    /// `x1 … xn`, stored 0-based.
-    X(usize),
-    /// The unmodeled block's output `z` (also written `z1`).
-    Z,
-    T,
-    U,
-}
+use super::vars::{Context, Var};
 
 /// Binary operators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -318,12 +308,12 @@ impl Parser<'_> {
                 Some(Ok(i)) if name[1..].starts_with('0') => {
                     return Err(self.err(pos, format!("write x{i}, without leading zeros")))
                 }
-                Some(Ok(i)) if i > crate::plant::MAX_N => {
+                Some(Ok(i)) if i > crate::num::MAX_N => {
                     return Err(self.err(
                         pos,
                         format!(
                             "x{i} is beyond the largest supported plant order {}",
-                            crate::plant::MAX_N
+                            crate::num::MAX_N
                         ),
                     ))
                 }

@@ -15,9 +15,10 @@
 
 use std::collections::HashMap;
 
-use super::parser::{BinOp, Func, Node, Var};
-use crate::plant::MAX_N;
-use crate::trig;
+use super::parser::{BinOp, Func, Node};
+use super::vars::Var;
+use crate::num::trig;
+use crate::num::MAX_N;
 
 /// Largest register file (a power of two: indices are masked with `size − 1`). Each
 /// tape runs on the smallest of 16, 32 or 64 registers that holds it, so the file that is

@@ -12,7 +12,7 @@
 //! [`Defuzzifier`]).
 
 use super::mf::MembershipFn;
-use super::{Aggregation, Defuzzifier, Implication};
+use super::operators::{Aggregation, Defuzzifier, Implication};
 
 /// The aggregated output set of one evaluation: each output term implied at its level,
 /// combined pointwise, restricted to the universe.
@@ -427,7 +427,7 @@ fn grid(universe: [f64; 2], resolution: usize) -> (usize, f64) {
 
 /// In-place ascending sort for the few dozen breakpoints of one evaluation; no
 /// allocation, and faster than the general sort at this size.
-fn insertion_sort(v: &mut [f64]) {
+pub(super) fn insertion_sort(v: &mut [f64]) {
     for i in 1..v.len() {
         let x = v[i];
         let mut j = i;
@@ -438,7 +438,3 @@ fn insertion_sort(v: &mut [f64]) {
         v[j] = x;
     }
 }
-
-#[cfg(test)]
-#[path = "defuzzify_tests.rs"]
-mod tests;

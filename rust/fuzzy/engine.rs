@@ -2,8 +2,8 @@
 
 use super::defuzzify::{defuzzify, weighted_average, AggregatedSet, Scratch};
 use super::mf::{MembershipFn, Variable};
+use super::operators::{Aggregation, AndOp, Defuzzifier, Implication};
 use super::rules::{validate_rules, Rule};
-use super::{Aggregation, AndOp, Defuzzifier, Implication};
 use crate::error::{CoreError, Result};
 
 /// Default number of sample points for numerical defuzzification (used only when an
@@ -43,10 +43,10 @@ pub struct FuzzySystem {
 /// the accessors (for diagnostics and plots).
 #[derive(Debug, Clone)]
 pub struct Workspace {
-    memberships: Vec<f64>,
-    levels: Vec<f64>,
-    sums: Vec<f64>,
-    scratch: Scratch,
+    pub(super) memberships: Vec<f64>,
+    pub(super) levels: Vec<f64>,
+    pub(super) sums: Vec<f64>,
+    pub(super) scratch: Scratch,
 }
 
 impl Workspace {
@@ -294,7 +294,3 @@ fn peak_mean(terms: &[MembershipFn], levels: &[f64], universe: [f64; 2]) -> Opti
     }
     (den > 0.0).then(|| num / den)
 }
-
-#[cfg(test)]
-#[path = "engine_tests.rs"]
-mod tests;

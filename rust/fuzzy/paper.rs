@@ -5,8 +5,8 @@
 
 use super::engine::{FuzzySystem, DEFAULT_RESOLUTION};
 use super::mf::{MembershipFn, Variable};
+use super::operators::{Aggregation, AndOp, Defuzzifier, Implication};
 use super::rules::rules_from_labelled_table;
-use super::{Aggregation, AndOp, Defuzzifier, Implication};
 use crate::error::{CoreError, Result};
 
 /// Names of the 9 parameters, in vector order.

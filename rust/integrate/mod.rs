@@ -1,14 +1,11 @@
-//! Fixed-step integrators over a small `System` trait.
+//! The integration layer: the closed-loop right-hand side ([`closed_loop`]) and the
+//! integrators that advance it, classical RK4 ([`rk4`], the reference) and the multirate
+//! scheme ([`multirate`]), over the small [`System`] trait.
 
-mod rk4;
+pub mod closed_loop;
+pub mod multirate;
+pub mod rk4;
+pub mod system;
 
 pub use rk4::Rk4;
-
-/// An autonomous-in-form ODE `ẏ = F(t, y)` of dimension `dim()`; `y` and `dy` may be longer
-/// than `dim()` (fixed-size buffers), only the first `dim()` entries are used.
-pub trait System {
-    /// Number of states.
-    fn dim(&self) -> usize;
-    /// Writes `F(t, y)` into `dy[..dim]`.
-    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
-}
+pub use system::System;

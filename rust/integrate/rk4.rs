@@ -1,6 +1,6 @@
-//! The classical fourth-order Runge–Kutta method with a fixed step (SPEC §6's reference).
+//! The classical fourth-order Runge–Kutta method with a fixed step (docs/MODEL.md §6's reference).
 
-use super::System;
+use super::system::System;
 
 /// Stage buffers for RK4 on states of up to `N` entries; reused across steps so stepping
 /// allocates nothing.

@@ -7,16 +7,16 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::design::Pole;
+use crate::control::design::Pole;
 use crate::error::{CoreError, Result};
 use crate::expr::{Context, Expr};
+use crate::model::integrator::MultirateSettings;
+use crate::model::nonlinearity::{Drive, Nonlinearity};
+use crate::model::plant::InputChannel;
+use crate::model::reference::{Interpolation, Reference, Sampled};
 use crate::model::{
     Feedback, IntegratorSpec, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec,
 };
-use crate::multirate::MultirateSettings;
-use crate::nonlinearity::{Drive, Nonlinearity};
-use crate::plant::InputChannel;
-use crate::reference::{Interpolation, Reference, Sampled};
 
 /// A dict together with its dotted path, for error messages.
 pub struct Section<'py> {

@@ -1,36 +1,35 @@
 //! The one place where a [`CoreError`] becomes a Python exception.
 //!
 //! The exception classes live in `fuzzy_l1.errors` (they need multiple inheritance,
-//! e.g. `ShapeError(ConfigError)` with `ConfigError(FuzzyL1Error, ValueError)`), so the
-//! binding looks them up by name when an error actually happens.
+//! e.g. `ShapeError(ConfigError)` with `ConfigError(FuzzyL1Error, ValueError)`), so they
+//! are imported from there: each class once, on its first use, and cached by pyo3. A missing
+//! class is a broken installation and fails loudly instead of degrading to `ValueError`.
 
-use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::import_exception;
 use pyo3::prelude::*;
 
 use crate::error::CoreError;
 
-/// Converts a core error into the matching `fuzzy_l1.errors` exception.
+import_exception!(fuzzy_l1.errors, ConfigError);
+import_exception!(fuzzy_l1.errors, DesignError);
+import_exception!(fuzzy_l1.errors, NonFiniteError);
+import_exception!(fuzzy_l1.errors, OutOfRangeError);
+import_exception!(fuzzy_l1.errors, ShapeError);
+
+/// Converts a core error into the matching `fuzzy_l1.errors` exception, built with the
+/// arguments `(message, field)` (`field` is `None` when the error names none).
 pub fn to_pyerr(err: CoreError) -> PyErr {
-    let class = match &err {
-        CoreError::Cancelled => return PyKeyboardInterrupt::new_err("interrupted"),
-        CoreError::NonFinite { .. } => "NonFiniteError",
-        CoreError::OutOfRange { .. } => "OutOfRangeError",
-        CoreError::Shape { .. } => "ShapeError",
-        CoreError::Design { .. } => "DesignError",
-        CoreError::Invalid { .. } => "ConfigError",
-    };
     let message = err.to_string();
-    let field = err.field().map(str::to_owned);
-    Python::attach(|py| {
-        let built = py
-            .import("fuzzy_l1.errors")
-            .and_then(|m| m.getattr(class))
-            .and_then(|cls| cls.call1((message.clone(), field)));
-        match built {
-            Ok(exc) => PyErr::from_value(exc),
-            Err(_) => PyValueError::new_err(message),
-        }
-    })
+    let args = (message, err.field().map(str::to_owned));
+    match err {
+        CoreError::Cancelled => PyKeyboardInterrupt::new_err("interrupted"),
+        CoreError::NonFinite { .. } => NonFiniteError::new_err(args),
+        CoreError::OutOfRange { .. } => OutOfRangeError::new_err(args),
+        CoreError::Shape { .. } => ShapeError::new_err(args),
+        CoreError::Design { .. } => DesignError::new_err(args),
+        CoreError::Invalid { .. } => ConfigError::new_err(args),
+    }
 }
 
 /// `Result<T, CoreError>` → `PyResult<T>`.

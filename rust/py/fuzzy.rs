@@ -140,7 +140,7 @@ impl PyFuzzySystem {
             .map(|inner| PyFuzzySystem { inner })
     }
 
-    /// The paper's controller with the 9 output-MF parameters `params` (SPEC §4).
+    /// The paper's controller with the 9 output-MF parameters `params` (docs/MODEL.md §4).
     #[staticmethod]
     fn paper(params: Vec<f64>) -> PyResult<Self> {
         let p = paper_params_from_slice(&params).into_py_result()?;

@@ -18,15 +18,15 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch;
-use crate::design;
+use crate::control::design;
 use crate::error::CoreError;
 use crate::fuzzy::{
     paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
 };
+use crate::model::schedule::GainSchedule;
 use crate::model::Model;
-use crate::schedule::GainSchedule;
-use crate::simulate::simulate as core_simulate;
+use crate::run::batch;
+use crate::run::simulate::simulate as core_simulate;
 
 use errors::{to_pyerr, IntoPyResult};
 use fuzzy::PyFuzzySystem;
@@ -296,7 +296,7 @@ fn project(lower: f64, upper: f64, eps: f64, p: f64, y: f64) -> PyResult<f64> {
             "needs lower < upper and eps > 0",
         )));
     }
-    Ok(crate::projection::ProjectionSet::new(lower, upper, eps).project(p, y))
+    Ok(crate::control::projection::ProjectionSet::new(lower, upper, eps).project(p, y))
 }
 
 #[pymodule]

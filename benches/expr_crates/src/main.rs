@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fuzzy_l1::expr::{Context, Expr};
-use fuzzy_l1::nonlinearity::{Nonlinearity, PAPER1_EXPR, PAPER2_EXPR};
+use fuzzy_l1::model::nonlinearity::{Nonlinearity, PAPER1_EXPR, PAPER2_EXPR};
 
 const N: usize = 2_000_000;
 

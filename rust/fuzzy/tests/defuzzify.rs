@@ -1,5 +1,7 @@
 //! Unit tests of `fuzzy::defuzzify`.
-use super::*;
+use crate::fuzzy::defuzzify::*;
+use crate::fuzzy::mf::MembershipFn;
+use crate::fuzzy::operators::{Aggregation, Defuzzifier, Implication};
 
 const ALL_OPS: [(Implication, Aggregation); 4] = [
     (Implication::Min, Aggregation::Max),

@@ -12,11 +12,11 @@
 //! once per instant from the interpolated plant state and shared by the RK4 stages that
 //! read the same instant.
 //!
-//! [`ClosedLoop::fast_rhs`]: crate::closed_loop::ClosedLoop::fast_rhs
+//! [`ClosedLoop::fast_rhs`]: crate::integrate::closed_loop::ClosedLoop::fast_rhs
 
-use crate::closed_loop::ClosedLoop;
-use crate::plant::InputChannel;
-use crate::projection::ProjectionSet;
+use crate::control::projection::ProjectionSet;
+use crate::integrate::closed_loop::ClosedLoop;
+use crate::model::plant::InputChannel;
 
 /// The compact controller state `[ua (if LAG) | x̂ (N) | ω̂ θ̂ σ̂ | ξ]` of length
 /// `F = LAG + N + 4`; the same order as the fast part of the full state, so it is a plain
@@ -118,7 +118,7 @@ impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
     }
 
     /// The block's derivative at `f` with the plant and reference signals `p`; the same
-    /// equations as [`ClosedLoop::fast_rhs`](crate::closed_loop::ClosedLoop::fast_rhs).
+    /// equations as [`ClosedLoop::fast_rhs`](crate::integrate::closed_loop::ClosedLoop::fast_rhs).
     #[inline(always)]
     fn rhs(&self, f: &Compact<F>, p: &Inputs, d: &mut Compact<F>) {
         let (x, e, xi) = (Self::X, Self::E, Self::XI);

@@ -1,169 +1,20 @@
-//! `ModelSpec` (plain data, as a user writes it) and `Model` (validated, designed,
-//! immutable, shared by every simulation of a batch).
+//! `Model`: a [`ModelSpec`] validated and designed, immutable, shared by every simulation of
+//! a batch.
 //!
 //! All validation happens in [`Model::new`], once: a `Model` that exists is runnable.
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::{self, Pole};
+use super::integrator::{validate_multirate, IntegratorSpec, STARTUP_DECAYS};
+use super::l1::L1Controller;
+use super::plant::{InputChannel, Plant, Unmodeled};
+use super::reference::Reference;
+use super::spec::{Feedback, ModelSpec, PlantSpec, ScheduleSpec};
+use crate::control::design;
+use crate::control::lti::Siso;
+use crate::control::projection::ProjectionSet;
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
-use crate::l1::L1Controller;
-use crate::lti::Siso;
-use crate::multirate::{MultirateSettings, STARTUP_DECAYS};
-use crate::nonlinearity::{Drive, Nonlinearity};
-use crate::plant::{InputChannel, Plant, Unmodeled, MAX_N};
-use crate::projection::ProjectionSet;
-use crate::reference::Reference;
-
-/// How the nominal feedback `km` is given.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Feedback {
-    /// Desired poles of `Am = A − b kmᵀ`; `km` by Ackermann's formula.
-    Poles(Vec<Pole>),
-    /// `km` directly (`km = 0` with a Hurwitz `A` is the "A = Am" form).
-    Gains(Vec<f64>),
-}
-
-/// Unmodeled dynamics as a transfer function (coefficients highest power first).
-#[derive(Debug, Clone, PartialEq)]
-pub struct UnmodeledSpec {
-    pub num: Vec<f64>,
-    pub den: Vec<f64>,
-    pub drive: Drive,
-}
-
-/// The plant as given (SPEC §1). `a` is `n × n` row-major.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlantSpec {
-    pub a: Vec<f64>,
-    pub b: Vec<f64>,
-    pub c: Vec<f64>,
-    pub feedback: Feedback,
-    pub channel: InputChannel,
-    pub unmodeled: Option<UnmodeledSpec>,
-    pub nonlinearity: Nonlinearity,
-}
-
-/// L1 settings (SPEC §2). `q` is `n × n` row-major; the filter `D(s)` as coefficient lists.
-#[derive(Debug, Clone, PartialEq)]
-pub struct L1Spec {
-    pub gamma: f64,
-    pub q: Vec<f64>,
-    pub omega_bounds: [f64; 2],
-    pub theta_bound: f64,
-    pub sigma_bound: f64,
-    pub eps: f64,
-    pub filter_num: Vec<f64>,
-    pub filter_den: Vec<f64>,
-}
-
-/// Gain-schedule settings (SPEC §3): the fixed gain and the fuzzy schedule's constants.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ScheduleSpec {
-    /// Fixed feedback gain `k` (also used when `|e| ≤ ke` or no rule fires).
-    pub k_fixed: f64,
-    /// Input normalisation `e_n = min(kp |e|, 1)`.
-    pub kp: f64,
-    /// Input normalisation `ė_n = min(kd |ė|, 1)`.
-    pub kd: f64,
-    /// The fuzzy gain is used only while `|e| > ke`.
-    pub ke: f64,
-    /// Gain update period in s (zero-order hold in between).
-    pub gain_period: f64,
-}
-
-/// The integration scheme.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum IntegratorSpec {
-    /// Classical RK4 with the fixed step `dt` (the reference).
-    Rk4,
-    /// The multirate scheme of [`crate::multirate`]; `dt` is not used.
-    Multirate(MultirateSettings),
-}
-
-/// Everything that defines one experiment.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelSpec {
-    pub plant: PlantSpec,
-    pub l1: L1Spec,
-    pub schedule: ScheduleSpec,
-    pub reference: Reference,
-    /// Horizon in s.
-    pub t_end: f64,
-    /// Integration step of RK4 in s.
-    pub dt: f64,
-    /// How the loop is integrated.
-    pub integrator: IntegratorSpec,
-    /// Sampling period of the objective and the recorded trajectory, in s.
-    pub sample_dt: f64,
-    /// Objective weights `J = Σ γ₁ e² + γ₂ u²`.
-    pub gamma1: f64,
-    pub gamma2: f64,
-}
-
-impl ModelSpec {
-    /// The paper's test case 1, 2 or 3 (SPEC §1), 8 s, RK4 at `dt` = 1e-5 (2e-6 for case 3).
-    pub fn paper(case: u32) -> Result<Self> {
-        let re = match case {
-            1 | 2 => -21.0,
-            3 => -84.0,
-            _ => {
-                return Err(CoreError::OutOfRange {
-                    field: "case".into(),
-                    value: case as f64,
-                    allowed: "1, 2 or 3".into(),
-                })
-            }
-        };
-        let (nonlinearity, unmodeled) = if case == 1 {
-            (Nonlinearity::Paper1, None)
-        } else {
-            (
-                Nonlinearity::Paper2,
-                Some(UnmodeledSpec {
-                    num: vec![1.0, -1.0],
-                    den: vec![1.0, 3.0, 2.0],
-                    drive: Drive::Paper2,
-                }),
-            )
-        };
-        Ok(ModelSpec {
-            plant: PlantSpec {
-                a: vec![0.0, 1.0, 0.0, 0.0],
-                b: vec![0.0, 1.0],
-                c: vec![1.0, 0.0],
-                feedback: Feedback::Poles(vec![Pole { re, im: 0.743 }, Pole { re, im: -0.743 }]),
-                channel: InputChannel::Lag { omega_a: 75.0 },
-                unmodeled,
-                nonlinearity,
-            },
-            l1: L1Spec {
-                gamma: 1e6,
-                q: vec![1.0, 0.0, 0.0, 1.0],
-                omega_bounds: [0.1, 10.0],
-                theta_bound: 10.0,
-                sigma_bound: 100.0,
-                eps: 0.1,
-                filter_num: vec![1.0],
-                filter_den: vec![1.0, 0.0],
-            },
-            schedule: ScheduleSpec {
-                k_fixed: 20.0,
-                kp: 0.1,
-                kd: 0.05,
-                ke: 0.1,
-                gain_period: 1e-3,
-            },
-            reference: Reference::paper(),
-            t_end: 8.0,
-            dt: if case == 3 { 2e-6 } else { 1e-5 },
-            integrator: IntegratorSpec::Rk4,
-            sample_dt: 0.01,
-            gamma1: 1.0,
-            gamma2: 1e-3,
-        })
-    }
-}
+use crate::num::MAX_N;
 
 /// The time grid of a run, in integer ticks so that no time is ever accumulated.
 ///
@@ -253,47 +104,6 @@ fn to_fixed_vector(v: &DVector<f64>) -> [f64; MAX_N] {
     let mut out = [0.0; MAX_N];
     out[..v.len()].copy_from_slice(v.as_slice());
     out
-}
-
-fn validate_multirate(m: &MultirateSettings) -> Result<()> {
-    check_positive("integrator.macro_step", m.macro_step)?;
-    check_positive("integrator.startup_step", m.startup_step)?;
-    for (field, v) in [
-        ("integrator.ratio", m.ratio),
-        ("integrator.startup_ratio", m.startup_ratio),
-    ] {
-        check_positive(field, v)?;
-        if v > 2.8 {
-            return Err(CoreError::OutOfRange {
-                field: field.into(),
-                value: v,
-                allowed: "(0, 2.8] (RK4 is unstable beyond on the imaginary axis)".into(),
-            });
-        }
-    }
-    for (field, v) in [
-        ("integrator.correctors", m.correctors),
-        ("integrator.startup_correctors", m.startup_correctors),
-    ] {
-        if !(1..=8).contains(&v) {
-            return Err(CoreError::OutOfRange {
-                field: field.into(),
-                value: v as f64,
-                allowed: "1 to 8".into(),
-            });
-        }
-    }
-    if let Some(ts) = m.startup_time {
-        check_finite("integrator.startup_time", ts)?;
-        if ts < 0.0 {
-            return Err(CoreError::OutOfRange {
-                field: "integrator.startup_time".into(),
-                value: ts,
-                allowed: ">= 0".into(),
-            });
-        }
-    }
-    Ok(())
 }
 
 fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {

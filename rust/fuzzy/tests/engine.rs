@@ -1,5 +1,9 @@
 //! Unit tests of `fuzzy::engine`.
-use super::*;
+use crate::error::Result;
+use crate::fuzzy::engine::*;
+use crate::fuzzy::mf::{MembershipFn, Variable};
+use crate::fuzzy::operators::{Aggregation, AndOp, Defuzzifier, Implication};
+use crate::fuzzy::rules::Rule;
 
 fn tri(l: f64, c: f64, h: f64) -> MembershipFn {
     MembershipFn::Triangle { l, c, h }

@@ -21,49 +21,14 @@
 //! `r(t)` and the left limit `r(t + H⁻)`, so a jump of `r` takes effect exactly at the
 //! step boundary it falls on.
 
-use crate::closed_loop::{by_order, ClosedLoop, State, MAX_STATE};
-use crate::fast_block::{Compact, FastBlock, Inputs};
-use crate::plant::dot;
+mod fast_block;
+#[cfg(test)]
+mod tests;
 
-/// Settings of the multirate integrator (times in s).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MultirateSettings {
-    /// Plant (slow) macro step after start-up.
-    pub macro_step: f64,
-    /// Controller sub-step target `h · ω_f` after start-up (RK4 is stable up to 2.8).
-    pub ratio: f64,
-    /// Corrector passes after start-up (≥ 1).
-    pub correctors: u32,
-    /// Macro step during start-up.
-    pub startup_step: f64,
-    /// `h · ω_f` during start-up.
-    pub startup_ratio: f64,
-    /// Corrector passes during start-up.
-    pub startup_correctors: u32,
-    /// Length of the careful phase; `None` = [`STARTUP_DECAYS`]` / |Re p|` of the slowest
-    /// pole of `Am`.
-    pub startup_time: Option<f64>,
-}
+use fast_block::{Compact, FastBlock, Inputs};
 
-impl Default for MultirateSettings {
-    fn default() -> Self {
-        MultirateSettings {
-            macro_step: 1e-3,
-            ratio: 2.7,
-            correctors: 1,
-            startup_step: 2e-4,
-            startup_ratio: 0.25,
-            startup_correctors: 1,
-            startup_time: None,
-        }
-    }
-}
-
-/// Default length of the careful phase in time constants `1/|Re p|` of the slowest pole
-/// of `Am`. The fast mode decays at `≈ |Re p|` (the real part of its eigenvalues), so it
-/// has fallen to `e⁻⁶ ≈ 0.25 %` of its start-up amplitude when the phase ends; on the
-/// paper cases a longer phase changes `J` by less than 1e-7 (docs/PERFORMANCE.md).
-pub const STARTUP_DECAYS: f64 = 6.0;
+use crate::integrate::closed_loop::{by_order, ClosedLoop, State, MAX_STATE};
+use crate::num::dot;
 
 /// Most controller sub-steps in one macro step; a run needing more is far outside any
 /// sensible regime and is left to the divergence check.
@@ -114,7 +79,7 @@ impl Multirate {
             am_norm = am_norm.max(row);
         }
         let lag = match m.plant.channel {
-            crate::plant::InputChannel::Lag { omega_a } => omega_a,
+            crate::model::plant::InputChannel::Lag { omega_a } => omega_a,
             _ => 0.0,
         };
         Multirate {
@@ -255,7 +220,7 @@ impl Multirate {
     }
 
     /// Sub-steps the controller over one macro step (see [`Multirate::fast_pass`]), on the
-    /// compact block of [`crate::fast_block`] when the model has its shape.
+    /// compact block of `fast_block` when the model has its shape.
     fn pass(
         &mut self,
         cl: &ClosedLoop<'_>,
@@ -440,150 +405,4 @@ fn hermite_coefficients(ends: [f64; 4], h: f64) -> [f64; 4] {
 #[inline(always)]
 fn horner(c: &[f64; 4], theta: f64) -> f64 {
     c[0] + theta * (c[1] + theta * (c[2] + theta * c[3]))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::fuzzy::{paper_system, PAPER_REFERENCE_PARAMS};
-    use crate::model::{IntegratorSpec, Model, ModelSpec};
-    use crate::schedule::GainSchedule;
-    use crate::simulate::simulate;
-
-    fn cost(case: u32, t_end: f64, integrator: IntegratorSpec, dt: f64, g: &GainSchedule) -> f64 {
-        let mut spec = ModelSpec::paper(case).unwrap();
-        spec.t_end = t_end;
-        spec.dt = dt;
-        spec.integrator = integrator;
-        simulate(&Model::new(&spec).unwrap(), g, false, None)
-            .unwrap()
-            .metrics
-            .cost
-    }
-
-    /// Default settings with the start-up sub-step ratio scaled by `scale`: the start-up
-    /// transient is where the scheme's error in `J` comes from.
-    fn settings(scale: f64) -> IntegratorSpec {
-        let d = MultirateSettings::default();
-        IntegratorSpec::Multirate(MultirateSettings {
-            startup_ratio: d.startup_ratio * scale,
-            ..d
-        })
-    }
-
-    #[test]
-    fn agrees_with_fine_rk4_and_converges() {
-        let fuzzy = GainSchedule::Fuzzy(Box::new(paper_system(&PAPER_REFERENCE_PARAMS).unwrap()));
-        for (case, g) in [
-            (1, &GainSchedule::Fixed),
-            (2, &GainSchedule::Fixed),
-            (1, &fuzzy),
-        ] {
-            let reference = cost(case, 1.0, IntegratorSpec::Rk4, 2.5e-6, g);
-            let errs: Vec<f64> = [4.0, 2.0, 1.0]
-                .iter()
-                .map(|&k| ((cost(case, 1.0, settings(k), 1e-5, g) - reference) / reference).abs())
-                .collect();
-            assert!(errs[2] < 1e-7, "case {case}: default error {:e}", errs[2]);
-            assert!(
-                errs[1] < errs[0] && errs[2] < errs[1],
-                "case {case}: no convergence {errs:?}"
-            );
-        }
-    }
-
-    /// The compact block and the general right-hand side sub-step the same controller:
-    /// from a state on the trajectory, one pass of each agrees to rounding.
-    #[test]
-    fn compact_block_matches_the_general_path() {
-        use crate::plant::InputChannel;
-        let mut checked = 0;
-        for (case, channel) in [
-            (1, None),
-            (2, None),
-            (1, Some(InputChannel::Identity)),
-            (2, Some(InputChannel::Gain(0.8))),
-        ] {
-            let mut spec = ModelSpec::paper(case).unwrap();
-            if let Some(ch) = channel {
-                spec.plant.channel = ch;
-            }
-            let model = Model::new(&spec).unwrap();
-            let cl = ClosedLoop::new(&model, 13.0);
-            // Drive the loop for 50 ms with RK4 to reach a state with everything moving.
-            let mut s = cl.initial_state();
-            let mut rk = crate::integrate::Rk4::<MAX_STATE>::default();
-            for i in 0..5000 {
-                rk.step(&cl, i as f64 * 1e-5, 1e-5, &mut s);
-            }
-            let (t, h) = (0.05, 1e-3);
-            let mut mr = Multirate::new(&cl);
-            // Plant end state and rates as the macro step would have them.
-            let se = cl.layout.slow_end;
-            mr.slow_start[..se].copy_from_slice(&s[..se]);
-            cl.slow_rhs(t, &s, cl.coupling(&s), &mut mr.slow_rate_start);
-            let mut end = s;
-            let rate = mr.slow_rate_start;
-            for i in 0..se {
-                end[i] += h * rate[i];
-            }
-            cl.slow_rhs(t + h, &end, cl.coupling(&end), &mut mr.slow_rate_end);
-            let (ra, dra) = model.reference.eval(t);
-            let (rb, drb) = model.reference.eval_left(t + h);
-            let r_ends = [ra, dra, rb, drb];
-
-            let mut b = end;
-            let general = mr.fast_pass::<2>(&cl, h, 16, r_ends, &mut b);
-            // The canonical-form and the general compact block, each against the general
-            // right-hand side.
-            for canon in [true, false] {
-                let mut a = end;
-                let lag = cl.layout.ua.is_some();
-                let compact = match (canon, lag) {
-                    (true, true) => mr.compact_pass::<2, true, true, 7>(&cl, h, 16, r_ends, &mut a),
-                    (false, true) => {
-                        mr.compact_pass::<2, true, false, 7>(&cl, h, 16, r_ends, &mut a)
-                    }
-                    (true, false) => {
-                        mr.compact_pass::<2, false, true, 6>(&cl, h, 16, r_ends, &mut a)
-                    }
-                    (false, false) => {
-                        mr.compact_pass::<2, false, false, 6>(&cl, h, 16, r_ends, &mut a)
-                    }
-                }
-                .expect("the paper shapes are compact");
-                let scale = a[..cl.layout.dim]
-                    .iter()
-                    .fold(1.0f64, |m, v| m.max(v.abs()));
-                for i in 0..cl.layout.dim {
-                    assert!(
-                        (a[i] - b[i]).abs() <= 1e-12 * scale,
-                        "case {case} {channel:?} canon {canon}: state {i}: {} vs {}",
-                        a[i],
-                        b[i]
-                    );
-                }
-                assert!((compact.0 - general.0).abs() <= 1e-12 * general.0.abs().max(1.0));
-                assert!((compact.1 - general.1).abs() <= 1e-12 * general.1.abs().max(1.0));
-                checked += 1;
-            }
-        }
-        assert_eq!(checked, 8);
-    }
-
-    #[test]
-    fn flags_case3_fixed_gain_as_diverging() {
-        let mut spec = ModelSpec::paper(3).unwrap();
-        spec.integrator = settings(0.2);
-        let out = simulate(
-            &Model::new(&spec).unwrap(),
-            &GainSchedule::Fixed,
-            false,
-            None,
-        )
-        .unwrap();
-        let t = out.t_diverged.expect("diverges");
-        assert!(out.diverged && t > 0.05 && t < 0.2, "t_div = {t}");
-        assert!(out.metrics.cost.is_finite());
-    }
 }

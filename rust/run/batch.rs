@@ -8,11 +8,11 @@ use std::sync::atomic::AtomicBool;
 
 use rayon::prelude::*;
 
+use super::simulate::simulate;
 use crate::error::{CoreError, Result};
 use crate::fuzzy::paper::paper_system;
+use crate::model::schedule::GainSchedule;
 use crate::model::Model;
-use crate::schedule::GainSchedule;
-use crate::simulate::simulate;
 
 /// Costs `J` of `model` under each schedule in `gains`, in order.
 ///
@@ -26,7 +26,7 @@ pub fn cost_batch(model: &Model, gains: &[GainSchedule], cancel: &AtomicBool) ->
         .collect()
 }
 
-/// Builds the paper's fuzzy schedule for every row of 9 output-MF parameters (SPEC §4),
+/// Builds the paper's fuzzy schedule for every row of 9 output-MF parameters (docs/MODEL.md §4),
 /// validating each row; the error names the row.
 pub fn paper_schedules(rows: &[[f64; 9]]) -> Result<Vec<GainSchedule>> {
     rows.iter()

@@ -1,16 +1,16 @@
 //! One closed-loop run: fixed-step integration, gain updates on their grid, sampling,
-//! divergence detection (SPEC §5–§6).
+//! divergence detection (docs/MODEL.md §5–§6).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::closed_loop::{ClosedLoop, State, MAX_STATE};
+use super::score::{divergence_penalty, Metrics, Scorer};
 use crate::error::{CoreError, Result};
+use crate::integrate::closed_loop::{ClosedLoop, State, MAX_STATE};
+use crate::integrate::multirate::{MacroStep, Multirate};
 use crate::integrate::Rk4;
-use crate::model::{IntegratorSpec, Model};
-use crate::multirate::{MacroStep, Multirate, MultirateSettings};
-use crate::plant::dot;
-use crate::schedule::{GainSchedule, Scheduler};
-use crate::score::{divergence_penalty, Metrics, Scorer};
+use crate::model::schedule::{GainSchedule, Scheduler};
+use crate::model::{IntegratorSpec, Model, MultirateSettings};
+use crate::num::dot;
 
 /// A run stops as diverged when `‖x‖∞` exceeds this.
 pub const STATE_LIMIT: f64 = 1e6;

@@ -1,9 +1,9 @@
-//! The L1 adaptive controller of SPEC §2: state predictor, projection-based adaptive laws
+//! The L1 adaptive controller of docs/MODEL.md §2: state predictor, projection-based adaptive laws
 //! and the control-law filter `u_ad(s) = −k D(s)(η̂(s) − kg r(s))`.
 
-use crate::lti::Siso;
-use crate::plant::MAX_N;
-use crate::projection::ProjectionSet;
+use crate::control::lti::Siso;
+use crate::control::projection::ProjectionSet;
+use crate::num::MAX_N;
 
 /// The designed controller: everything the right-hand side needs, precomputed.
 #[derive(Debug, Clone, PartialEq)]

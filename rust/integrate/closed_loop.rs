@@ -10,11 +10,12 @@
 //! coupling signal `c` (read by the plant): `ua` for a lag channel, `u_ad` otherwise.
 //! [`ClosedLoop::eval`] is the two halves evaluated on one state.
 
-use crate::integrate::System;
-use crate::l1::adaptive_laws;
-use crate::lti::MAX_ORDER;
+use super::system::System;
+use crate::control::lti::MAX_ORDER;
+use crate::model::l1::adaptive_laws;
+use crate::model::plant::InputChannel;
 use crate::model::Model;
-use crate::plant::{dot, InputChannel, MAX_N};
+use crate::num::{dot, MAX_N};
 
 /// Calls `self.$f::<N>(args)` with `N` the runtime plant order `$n` (1 to `MAX_N`).
 macro_rules! by_order {

@@ -133,7 +133,7 @@ impl Siso {
     }
 
     /// Poles (roots of the denominator) as `(re, im)` pairs.
-    pub fn poles(&self) -> Vec<crate::design::Pole> {
+    pub fn poles(&self) -> Vec<crate::control::design::Pole> {
         let m = self.order;
         let mut comp = nalgebra::DMatrix::<f64>::zeros(m, m);
         for i in 0..m - 1 {
@@ -142,7 +142,7 @@ impl Siso {
         for i in 0..m {
             comp[(m - 1, i)] = -self.den[i];
         }
-        crate::design::eigenvalues(&comp)
+        crate::control::design::eigenvalues(&comp)
     }
 
     /// Fails unless every pole has a negative real part.

@@ -1,5 +1,5 @@
 //! Controller design helpers: pole placement (Ackermann), the Lyapunov matrix `P` and the
-//! feedforward gain `kg` of the L1 controller (SPEC §2).
+//! feedforward gain `kg` of the L1 controller (docs/MODEL.md §2).
 //!
 //! Matrices are dense `nalgebra::DMatrix<f64>`; the plants here are small (n ≤ 8) so the
 //! Kronecker-product Lyapunov solve (an n²×n² LU) is exact enough and simple to verify.

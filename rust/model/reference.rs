@@ -4,7 +4,7 @@
 
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
 use crate::expr::Expr;
-use crate::trig;
+use crate::num::trig;
 
 /// A reference signal with an exact derivative.
 #[derive(Debug, Clone, PartialEq)]

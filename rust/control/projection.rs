@@ -1,4 +1,4 @@
-//! The Pomet–Praly projection operator for one scalar parameter (SPEC §2).
+//! The Pomet–Praly projection operator for one scalar parameter (docs/MODEL.md §2).
 //!
 //! For a parameter constrained to `|p − m| ≤ R` the convex function
 //! `g(p) = ((p − m)² − r²)/(ε r²)` with `r² = R²/(1 + ε)` is ≤ 0 on the inner set

@@ -1,11 +1,9 @@
-//! The uncertain plant of SPEC §1 in its general form,
+//! The uncertain plant of docs/MODEL.md §1 in its general form,
 //! `ẋ = A x + b (W{u} + f(x, z, t))`, `y = c x`, `u = u_ad − kmᵀ x`.
 
-use crate::lti::Siso;
-use crate::nonlinearity::{Drive, Nonlinearity};
-
-/// Largest plant order the simulator supports.
-pub const MAX_N: usize = 8;
+use super::nonlinearity::{Drive, Nonlinearity};
+use crate::control::lti::Siso;
+use crate::num::{dot, MAX_N};
 
 /// The unknown input channel `W{·}`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,14 +61,4 @@ impl Plant {
     pub fn total_input(&self, u_ad: f64, x: &[f64]) -> f64 {
         u_ad - dot(&self.km[..self.n], x)
     }
-}
-
-/// Dot product of two equally long slices.
-#[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = 0.0;
-    for (p, q) in a.iter().zip(b) {
-        s += p * q;
-    }
-    s
 }

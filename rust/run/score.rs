@@ -1,4 +1,4 @@
-//! The objective `J` and the metrics of SPEC §5, accumulated sample by sample so that a
+//! The objective `J` and the metrics of docs/MODEL.md §5, accumulated sample by sample so that a
 //! batch evaluation never has to store a trajectory.
 
 /// Cost of a run that diverged at `t_div` over horizon `t_end`: finite, and larger the

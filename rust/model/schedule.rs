@@ -1,8 +1,8 @@
-//! The feedback-gain schedule of SPEC §3: a fixed gain, or a fuzzy system evaluated on the
+//! The feedback-gain schedule of docs/MODEL.md §3: a fixed gain, or a fuzzy system evaluated on the
 //! normalised |e| and |ė| at every gain update and held in between.
 
+use super::spec::ScheduleSpec;
 use crate::fuzzy::{FuzzySystem, Workspace};
-use crate::model::ScheduleSpec;
 
 /// Where the filter gain `k` comes from.
 #[derive(Debug, Clone)]

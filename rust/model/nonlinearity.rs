@@ -1,19 +1,19 @@
 //! The unknown nonlinearity `f(x, z, t)` of the plant and the signal `v(x, t)` that drives
-//! the unmodeled dynamics (SPEC §1).
+//! the unmodeled dynamics (docs/MODEL.md §1).
 //!
 //! Both are closed enums dispatched once per right-hand-side evaluation; a `match` on a
 //! small enum costs next to nothing against the trigonometry inside. Besides the built-in
 //! paper kinds, either can be a compiled expression ([`crate::expr`]).
 //!
 //! **What `u` means in `f(x, z, t, u)`.** It is the input the plant actually receives,
-//! `W{u}` in SPEC §1 (the `w_in` of [`crate::closed_loop::ClosedLoop::slow_rhs`]): the lag
+//! `W{u}` in docs/MODEL.md §1 (the `w_in` of [`crate::integrate::closed_loop::ClosedLoop::slow_rhs`]): the lag
 //! state `ua` for a lag channel, `g (u_ad − kmᵀx)` for a static gain, and
 //! `u_ad − kmᵀx` for the identity channel. So `f = -0.3*u` models a 30 % loss of actuator
 //! effectiveness whatever the channel.
 
 use crate::error::{check_all_finite, CoreError, Result};
 use crate::expr::Expr;
-use crate::trig;
+use crate::num::trig;
 
 /// Field names used in errors (they match the Python scenario and the TOML keys).
 const F_FIELD: &str = "plant.nonlinearity";

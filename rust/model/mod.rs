@@ -1,0 +1,20 @@
+//! The model layer: what one experiment is, as plain data ([`spec`]) and validated and
+//! designed ([`validated`]), with the pieces it is built from: the plant ([`plant`],
+//! [`nonlinearity`]), the reference ([`reference`]), the L1 controller ([`l1`]), the gain
+//! schedule ([`schedule`]) and the integrator settings ([`integrator`]).
+//!
+//! This file only declares and re-exports; files inside `model/` name each other by their
+//! own paths (`super::spec::…`), so the re-exports below are for users of the layer.
+
+pub mod integrator;
+pub mod l1;
+pub mod nonlinearity;
+pub mod plant;
+pub mod reference;
+pub mod schedule;
+pub mod spec;
+pub mod validated;
+
+pub use integrator::{IntegratorSpec, MultirateSettings, STARTUP_DECAYS};
+pub use spec::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
+pub use validated::{Model, Timing, MAX_SAMPLES};

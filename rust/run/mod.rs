@@ -1,0 +1,9 @@
+//! The run layer: one simulation on the tick grid ([`simulate`]), its objective and metrics
+//! ([`score`]) and the parallel evaluation of many parameter rows ([`batch`]).
+
+pub mod batch;
+pub mod score;
+pub mod simulate;
+
+#[cfg(test)]
+mod tests;
