@@ -1,7 +1,7 @@
 //! The model layer: what one experiment is, as plain data ([`spec`]) and validated and
 //! designed ([`validated`]), with the pieces it is built from: the plant ([`plant`],
-//! [`nonlinearity`]), the reference ([`reference`]), the L1 controller ([`l1`]), the gain
-//! schedule ([`schedule`]) and the integrator settings ([`integrator`]).
+//! [`nonlinearity`]), the reference ([`reference`](mod@reference)), the L1 controller
+//! ([`l1`]), the gain schedule ([`schedule`]) and the integrator settings ([`integrator`]).
 //!
 //! This file only declares and re-exports; files inside `model/` name each other by their
 //! own paths (`super::spec::…`), so the re-exports below are for users of the layer.

@@ -20,6 +20,9 @@
 //! Within a macro step the reference is read from its cubic Hermite interpolant between
 //! `r(t)` and the left limit `r(t + H⁻)`, so a jump of `r` takes effect exactly at the
 //! step boundary it falls on.
+//!
+//! The settings (`H`, `ratio`, correctors, start-up) are part of the model:
+//! [`crate::model::MultirateSettings`].
 
 mod fast_block;
 #[cfg(test)]
