@@ -1,6 +1,6 @@
 """Throughput of the paper FLC: fuzzy_l1's exact engine vs scikit-fuzzy and pyfuzzylite.
 
-All contenders evaluate the same controller (SPEC §3–§4, hand-picked output MFs) on the
+All contenders evaluate the same controller (docs/MODEL.md §3–§4, hand-picked output MFs) on the
 same seeded random points in [0, 1]^2, side by side in one process. fuzzy_l1 runs all
 ``--n`` points (default 10^6) through ``FuzzyGain.evaluate_many``; the Python tools are
 timed on fewer points and **extrapolated** linearly to ``--n`` (their cost is per point,
@@ -32,9 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "oracles"))
 
 import _fuzzy_reference as ref  # noqa: E402
+
 import fuzzy_l1  # noqa: E402
 
 UNIVERSE_POINTS = 1201  # skfuzzy universe -> h = 0.01

@@ -1,4 +1,4 @@
-"""The public contract of SPEC §9 seen from Python."""
+"""The public contract of docs/MODEL.md §9 seen from Python."""
 
 from __future__ import annotations
 

@@ -20,8 +20,7 @@ import pytest
 
 import fuzzy_l1
 
-BENCHES = Path(__file__).resolve().parents[1] / "benches"
-sys.path.insert(0, str(BENCHES))
+BENCHES = Path(__file__).resolve().parents[1] / "benches"  # on pytest's pythonpath
 
 from peers import numba_loop, numpy_loop, skfuzzy_loop  # noqa: E402
 

@@ -12,6 +12,32 @@ optimisation. The simulation core is Rust; this package is the Python front.
 """
 
 from ._core import __version__
+from ._experiment import Experiment, load_experiment
+from ._model.fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
+from ._model.fuzzy_spec import FuzzySpec, PaperOutput
+from ._model.pso_settings import PsoSettings
+from ._model.scenario import (
+    GainScheduleSettings,
+    InputChannel,
+    Integrator,
+    L1Settings,
+    Plant,
+    Reference,
+    Scenario,
+    Unmodeled,
+)
+from ._presets import (
+    PAPER_BOUNDS,
+    PAPER_PARAM_NAMES,
+    PAPER_REFERENCE_PARAMS,
+    paper_case_path,
+    paper_output_mfs,
+    paper_scenario,
+)
+from ._simulation import SimResult, cost_batch, simulate
+from ._tune.optimize import optimize
+from ._tune.pso import ParticleSwarm
+from ._tune.result import OptimizeResult
 from .errors import (
     CheckpointError,
     ConfigError,
@@ -22,31 +48,6 @@ from .errors import (
     ScenarioFileError,
     ShapeError,
 )
-from .experiment import Experiment, PsoSettings, load_experiment
-from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
-from .fuzzy_spec import FuzzySpec, PaperOutput
-from .optimize import optimize
-from .presets import (
-    PAPER_BOUNDS,
-    PAPER_PARAM_NAMES,
-    PAPER_REFERENCE_PARAMS,
-    paper_case_path,
-    paper_output_mfs,
-    paper_scenario,
-)
-from .pso import ParticleSwarm
-from .results import OptimizeResult
-from .scenario import (
-    GainScheduleSettings,
-    InputChannel,
-    Integrator,
-    L1Settings,
-    Plant,
-    Reference,
-    Scenario,
-    Unmodeled,
-)
-from .simulation import SimResult, cost_batch, simulate
 
 __all__ = [
     "__version__",

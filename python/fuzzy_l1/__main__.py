@@ -1,5 +1,5 @@
-"""``python -m fuzzy_l1`` runs the command-line interface."""
+"""``python -m fuzzy_l1``: the ``fuzzy-l1`` command."""
 
-from .cli import main
+from ._app.cli import main
 
 raise SystemExit(main())

@@ -1,20 +1,192 @@
-"""Type stubs of the compiled core ``fuzzy_l1._core`` (Rust, PyO3)."""
+"""Type stubs of the compiled core ``fuzzy_l1._core`` (Rust, PyO3).
 
-from typing import Any
+The dicts crossing the boundary are typed here: :class:`ModelSpec` is what
+``Model(spec)`` reads (the layout of ``Scenario.to_core()``), :class:`VariableSpec` a
+fuzzy variable of ``FuzzySystem``, :class:`SimulateOutput` what ``simulate`` returns. A
+section's ``kind`` picks the keys the core reads; the others may be present and are
+ignored (``Scenario.to_core()`` writes every field of every section).
+"""
+
+from typing import Literal, NotRequired, Required, TypedDict, final, type_check_only
 
 import numpy as np
 from numpy.typing import NDArray
 
+__all__ = [
+    "Model",
+    "FuzzySystem",
+    "simulate",
+    "cost_batch",
+    "cost",
+    "project",
+    "expr_eval",
+    "expr_rate",
+    "reference_eval",
+    "paper_output_mfs",
+    "PAPER_BOUNDS",
+    "PAPER_REFERENCE_PARAMS",
+    "paper_family_mfs",
+    "PAPER_PARAM_NAMES",
+    "PAPER_TERMS",
+    "PAPER_INPUT_MFS",
+    "PAPER_INPUT_UNIVERSE",
+    "PAPER_OUTPUT_UNIVERSE",
+    "PAPER_TABLE_ORDER",
+    "PAPER_RULE_TABLE",
+    "PAPER_OPERATORS",
+    "KINDS",
+    "__version__",
+]
+
 __version__: str
+
+# ------------------------------------------------------------------ the paper's controller
 #: Box bounds of the 9 paper output-MF parameters, 9 rows of ``[lower, upper]``.
 PAPER_BOUNDS: list[list[float]]
-#: The hand-picked reference parameter set.
+#: The hand-picked reference parameter set (9 numbers).
 PAPER_REFERENCE_PARAMS: list[float]
+#: Names of the 9 parameters, in vector order.
+PAPER_PARAM_NAMES: list[str]
+#: Term labels of every paper variable, in term order (Z, VS, S, L, VL).
+PAPER_TERMS: list[str]
+#: Input triangles ``[l, c, h]`` of both inputs, in term order.
+PAPER_INPUT_MFS: list[list[float]]
+#: ``[lo, hi]`` of both inputs.
+PAPER_INPUT_UNIVERSE: list[float]
+#: ``[lo, hi]`` of the output (the gain, 1/s).
+PAPER_OUTPUT_UNIVERSE: list[float]
+#: Order of the rows (terms of ``de``) and columns (terms of ``e``) of the rule table.
+PAPER_TABLE_ORDER: list[str]
+#: Output label for ``de`` = row, ``e`` = column.
+PAPER_RULE_TABLE: list[list[str]]
 
+@type_check_only
+class PaperOperators(TypedDict):
+    and_op: Literal["min"]
+    implication: Literal["min"]
+    aggregation: Literal["max"]
+    defuzzifier: Literal["centroid"]
+    resolution: int
+
+#: Mamdani operators of the paper's controller (keyword arguments of ``FuzzySystem``).
+PAPER_OPERATORS: PaperOperators
+
+# ---------------------------------------------------------------------- the model spec
+@type_check_only
+class Kinds(TypedDict):
+    nonlinearity: list[str]
+    drive: list[str]
+    input_channel: list[str]
+    reference: list[str]
+    interpolation: list[str]
+    integrator: list[str]
+    term: list[str]
+
+#: The ``kind`` strings each section accepts, in the order messages list them.
+KINDS: Kinds
+
+@type_check_only
+class SignalSpec(TypedDict, total=False):
+    """A plant nonlinearity or an unmodeled-dynamics drive: a built-in or an expression."""
+
+    kind: Required[Literal["zero", "paper1", "paper2", "linear", "expr"]]
+    weights: list[float]  # kind "linear"
+    expr: str  # kind "expr"
+
+@type_check_only
+class InputChannelSpec(TypedDict, total=False):
+    kind: Required[Literal["identity", "lag", "gain"]]
+    omega_a: float  # kind "lag", rad/s
+    gain: float  # kind "gain"
+
+@type_check_only
+class UnmodeledSpec(TypedDict):
+    num: list[float]
+    den: list[float]
+    drive: SignalSpec
+
+@type_check_only
+class PlantSpec(TypedDict):
+    A: list[list[float]]
+    b: list[float]
+    c: list[float]
+    #: Exactly one of ``poles`` (``[re, im]`` pairs, rad/s) and ``km`` is not None.
+    poles: NotRequired[list[list[float]] | None]
+    km: NotRequired[list[float] | None]
+    input_channel: InputChannelSpec
+    unmodeled: NotRequired[UnmodeledSpec | None]
+    nonlinearity: SignalSpec
+
+@type_check_only
+class L1Spec(TypedDict):
+    gamma: float
+    Q: list[list[float]]
+    omega_bounds: list[float]
+    theta_bound: float
+    sigma_bound: float
+    eps: float
+    filter_num: list[float]
+    filter_den: list[float]
+
+@type_check_only
+class ScheduleSpec(TypedDict):
+    k_fixed: float
+    kp: float
+    kd: float
+    ke: float
+    gain_period: float
+
+@type_check_only
+class ReferenceSpec(TypedDict, total=False):
+    """``r(t)``; ``kind`` picks the keys read."""
+
+    kind: Required[Literal["cosine", "sine", "step", "square", "sum", "expr", "sampled"]]
+    amplitude: float
+    omega: float
+    phase: float
+    offset: float
+    value: float
+    start: float
+    period: float
+    rise: float
+    terms: list[ReferenceSpec]
+    expr: str | None
+    rate_expr: str | None
+    times: list[float] | tuple[float, ...] | None
+    values: list[float] | tuple[float, ...] | None
+    interpolation: Literal["linear", "pchip"]
+
+@type_check_only
+class IntegratorSpec(TypedDict, total=False):
+    kind: Required[Literal["rk4", "multirate"]]
+    macro_step: float
+    ratio: float
+    correctors: int
+    startup_step: float
+    startup_ratio: float
+    startup_correctors: int
+    startup_time: float | None
+
+@type_check_only
+class ModelSpec(TypedDict):
+    """What ``Model(spec)`` reads: ``Scenario.to_core()``."""
+
+    plant: PlantSpec
+    l1: L1Spec
+    schedule: ScheduleSpec
+    reference: ReferenceSpec
+    t_end: float
+    dt: float
+    integrator: NotRequired[IntegratorSpec | None]
+    sample_dt: float
+    gamma1: float
+    gamma2: float
+
+@final
 class Model:
     """A validated, designed model built from ``Scenario.to_core()``."""
 
-    def __init__(self, spec: dict[str, Any]) -> None: ...
+    def __new__(cls, spec: ModelSpec) -> Model: ...
     @property
     def n(self) -> int: ...
     @property
@@ -32,20 +204,31 @@ class Model:
     @property
     def n_ticks(self) -> int: ...
 
+# ------------------------------------------------------------------------- fuzzy systems
+@type_check_only
+class VariableSpec(TypedDict):
+    """A fuzzy variable: ``terms`` are ``(label, kind, params)`` with kind triangle
+    ``(l, c, h)``, trapezoid ``(a, b, c, d)`` or gaussian ``(mean, sigma)``."""
+
+    name: str
+    universe: list[float] | tuple[float, float]
+    terms: list[tuple[str, Literal["triangle", "trapezoid", "gaussian"], list[float]]]
+
+@final
 class FuzzySystem:
     """A Mamdani system; see ``fuzzy_l1.FuzzyGain`` for the friendly constructor."""
 
-    def __init__(
-        self,
-        inputs: list[dict[str, Any]],
-        output: dict[str, Any],
+    def __new__(
+        cls,
+        inputs: list[VariableSpec],
+        output: VariableSpec,
         rules: list[tuple[list[int | None], int, float]],
-        and_op: str = "min",
-        implication: str = "min",
-        aggregation: str = "max",
-        defuzzifier: str = "centroid",
+        and_op: Literal["min", "product"] = "min",
+        implication: Literal["min", "product"] = "min",
+        aggregation: Literal["max", "bounded_sum", "sum"] = "max",
+        defuzzifier: Literal["centroid", "bisector", "mom", "weighted_average"] = "centroid",
         resolution: int = 1001,
-    ) -> None: ...
+    ) -> FuzzySystem: ...
     @staticmethod
     def paper(params: list[float]) -> FuzzySystem: ...
     @property
@@ -53,18 +236,65 @@ class FuzzySystem:
     def evaluate(self, inputs: list[float]) -> float | None: ...
     def evaluate_many(self, points: NDArray[np.float64]) -> NDArray[np.float64]: ...
 
+# ---------------------------------------------------------------------------- simulation
+@type_check_only
+class Metrics(TypedDict):
+    cost: float
+    ise: float
+    iae: float
+    rms_e: float
+    max_abs_e: float
+    max_abs_u: float
+    peak_abs_u: float
+    tv_u: float
+    k_min: float
+    k_max: float
+    clamp_count: int
+    no_rule_count: int
+    gain_updates: int
+    n_samples: int
+    steps: int
+    substeps: int
+
+@type_check_only
+class SimulateOutput(TypedDict):
+    """The trajectory keys (``(n_samples,)`` arrays; ``x``, ``x_hat`` ``(n_samples, n)``)
+    are present only with ``record=True``."""
+
+    cost: float
+    metrics: Metrics
+    diverged: bool
+    t_diverged: float | None
+    t: NotRequired[NDArray[np.float64]]
+    r: NotRequired[NDArray[np.float64]]
+    y: NotRequired[NDArray[np.float64]]
+    e: NotRequired[NDArray[np.float64]]
+    u: NotRequired[NDArray[np.float64]]
+    u_ad: NotRequired[NDArray[np.float64]]
+    k: NotRequired[NDArray[np.float64]]
+    omega_hat: NotRequired[NDArray[np.float64]]
+    theta_hat: NotRequired[NDArray[np.float64]]
+    sigma_hat: NotRequired[NDArray[np.float64]]
+    x: NotRequired[NDArray[np.float64]]
+    x_hat: NotRequired[NDArray[np.float64]]
+
 def simulate(
     model: Model, system: FuzzySystem | None = None, record: bool = True
-) -> dict[str, Any]: ...
+) -> SimulateOutput: ...
 def cost_batch(
     model: Model, params: NDArray[np.float64], workers: int | None = None
 ) -> NDArray[np.float64]: ...
 def cost(model: Model, system: FuzzySystem | None = None) -> float: ...
 def project(lower: float, upper: float, eps: float, p: float, y: float) -> float: ...
-def paper_output_mfs(params: list[float]) -> list[list[float]]: ...
+def paper_output_mfs(params: NDArray[np.float64] | list[float]) -> list[list[float]]:
+    """The five output triangles of the paper family; raises outside ``PAPER_BOUNDS``."""
+
+def paper_family_mfs(params: list[float]) -> list[list[float]]:
+    """The five output triangles of the paper family from any 9 numbers (no checks)."""
+
 def expr_eval(
     source: str,
-    context: str,
+    context: Literal["plant", "drive", "reference"],
     x: NDArray[np.float64],
     z: NDArray[np.float64],
     t: NDArray[np.float64],
@@ -79,6 +309,6 @@ def expr_rate(source: str, field: str = "reference.expr") -> str:
     """The exact ``d/dt`` of a reference expression, as text."""
 
 def reference_eval(
-    spec: dict[str, Any], t: NDArray[np.float64]
+    spec: ReferenceSpec, t: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""

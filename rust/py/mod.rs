@@ -9,6 +9,8 @@ mod convert;
 mod errors;
 mod expr;
 mod fuzzy;
+mod kinds;
+mod paper;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -314,6 +316,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("paper_output_mfs", f)?;
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
+    paper::register(m)?;
+    kinds::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

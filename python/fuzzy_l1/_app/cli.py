@@ -1,0 +1,279 @@
+"""The ``fuzzy-l1`` command line (also ``python -m fuzzy_l1``).
+
+Examples::
+
+    fuzzy-l1 show --case 1
+    fuzzy-l1 simulate --case 1                     # fixed gain, prints the metrics
+    fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
+    fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
+    fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
+    fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
+
+Your own plant (scenario files, docs/SCENARIO_FILES.md):
+
+    fuzzy-l1 init my_plant                         # the paper's cases as files to edit
+    fuzzy-l1 show my_plant/paper_case1.toml        # resolved model: km, Am, P, kg, poles
+    fuzzy-l1 simulate my_plant/paper_case1.toml --gain fuzzy --plot
+    fuzzy-l1 simulate plant.toml --gain run1/result.json --json
+    fuzzy-l1 optimize plant.toml --iters 20 --out run1   # the file's [pso], overridden
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import platform
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .._native import _core
+from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
+from .._simulation import simulate
+from .._tune.optimize import optimize
+from ..errors import FuzzyL1Error
+from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
+from .reproduce import reproduce
+
+__all__ = ["main", "build_parser"]
+
+
+def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        type=Path,
+        default=None,
+        help="a scenario file (TOML, see 'fuzzy-l1 init'); without it, --case is used",
+    )
+    p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
+    p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
+    p.add_argument("--dt", type=float, default=None, help="RK4 integration step in s")
+    p.add_argument(
+        "--integrator",
+        choices=("rk4", "multirate"),
+        default=None,
+        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}, "
+        "or the file's",
+    )
+    p.set_defaults(default_integrator=integrator)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fuzzy-l1",
+        description="Simulate and tune fuzzy-gain L1 adaptive controllers.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=__doc__.split("Examples::", 1)[1],
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    show = sub.add_parser("show", help="print the designed controller (km, Am, P, kg, poles)")
+    _add_case(show)
+
+    sim = sub.add_parser("simulate", help="simulate a paper case and print its metrics")
+    _add_case(sim)
+    sim.add_argument(
+        "--gain",
+        default="fixed",
+        help="'fixed' (k = 20), 'fuzzy' (the file's [fuzzy], else the hand-picked output "
+        "MFs), or a result.json from 'fuzzy-l1 optimize'",
+    )
+    sim.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    sim.add_argument(
+        "--plot",
+        nargs="?",
+        const="response.png",
+        default=None,
+        metavar="PNG",
+        help="save the response figure (default name response.png; needs matplotlib)",
+    )
+
+    opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
+    _add_case(opt, integrator="multirate")
+    opt.add_argument("--particles", type=int, default=None, help="default 150 or the file's")
+    opt.add_argument("--iters", type=int, default=None, help="default 100 or the file's")
+    opt.add_argument("--seed", type=int, default=None, help="default 0 or the file's")
+    opt.add_argument("--workers", type=int, default=None, help="threads for the fitness")
+    opt.add_argument("--checkpoint", type=Path, default=None)
+    opt.add_argument("--resume", action="store_true")
+    opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
+    opt.add_argument("--scheduler", default=None, help="dask scheduler address")
+    opt.add_argument("--no-progress", action="store_true")
+
+    ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
+    ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
+    ini.add_argument("--force", action="store_true", help="overwrite existing files")
+
+    rep = sub.add_parser(
+        "reproduce", help="regenerate the paper's figures, metrics table and report"
+    )
+    rep.add_argument("--out", type=Path, required=True, help="output folder")
+    rep.add_argument("--quick", action="store_true", help="tiny sizes for tests and CI")
+    rep.add_argument(
+        "--from",
+        dest="from_result",
+        metavar="RESULT_JSON",
+        type=Path,
+        default=None,
+        help="a result.json from 'fuzzy-l1 optimize' or an earlier run: skip the PSO",
+    )
+    rep.add_argument("--seed", type=int, default=0)
+    rep.add_argument("--workers", type=int, default=None, help="threads (default: all)")
+    rep.add_argument("--no-progress", action="store_true")
+    add_examples(parser)
+    return parser
+
+
+def _scenario(args):
+    if args.scenario is not None:
+        return experiment_of(args).scenario
+    sc = paper_scenario(args.case, integrator=args.integrator or args.default_integrator)
+    changes = {}
+    if args.t_end is not None:
+        changes["t_end"] = args.t_end
+    if args.dt is not None:
+        changes["dt"] = args.dt
+    return dataclasses.replace(sc, **changes) if changes else sc
+
+
+def _gain(spec: str):
+    if spec == "fixed":
+        return None
+    if spec == "fuzzy":
+        return np.asarray(PAPER_REFERENCE_PARAMS)
+    data = json.loads(Path(spec).read_text())
+    return np.asarray(data["x"], dtype=float)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def _cmd_show(args) -> int:
+    sc = _scenario(args)
+    d = sc.describe()
+    np.set_printoptions(precision=6, suppress=False)
+    print(f"scenario: {sc.name}  (t_end = {sc.t_end} s, dt = {sc.dt} s)")
+    for key in ("km", "Am", "P"):
+        print(f"{key} =\n{d[key]}")
+    print(f"kg = {d['kg']:.9g}")
+    print("poles of Am = " + ", ".join(f"{p.real:.6g}{p.imag:+.6g}j" for p in d["poles"]))
+    if args.scenario is not None:
+        show_file(experiment_of(args))
+    return 0
+
+
+def _cmd_simulate(args) -> int:
+    sc = _scenario(args)
+    if args.scenario is not None:
+        res = simulate(sc, gain_of(args.gain, experiment_of(args)))
+    else:
+        res = simulate(sc, _gain(args.gain))
+    report = {
+        "scenario": sc.name,
+        "gain": res.label,
+        "cost": res.cost,
+        "diverged": res.diverged,
+        "t_diverged": res.t_diverged,
+        **res.metrics,
+    }
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        width = max(len(k) for k in report)
+        for k, v in report.items():
+            print(f"{k:<{width}}  {_fmt(v)}")
+    if args.plot:
+        res.plot().savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0
+
+
+def _cmd_optimize(args) -> int:
+    sc = _scenario(args)
+    executor = None
+    if args.scheduler:
+        from dask.distributed import Client
+
+        executor = Client(args.scheduler)
+    common = dict(
+        workers=args.workers,
+        executor=executor,
+        checkpoint=args.checkpoint,
+        resume=args.resume,
+        progress=not args.no_progress,
+    )
+    if args.scenario is not None:
+        exp = experiment_of(args)
+        res = exp.optimize(**pso_overrides(args), **common)
+    else:
+        res = optimize(
+            sc,
+            n_particles=150 if args.particles is None else args.particles,
+            iters=100 if args.iters is None else args.iters,
+            rng=0 if args.seed is None else args.seed,
+            **common,
+        )
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / "result.json"
+    res["versions"] = _versions()
+    res.to_json(path)
+    if args.scenario is not None:
+        tuned = args.out / "tuned.toml"
+        exp.with_params(res.x).to_toml(tuned)
+        print(f"wrote {tuned} (the experiment with the tuned output MFs)")
+    fixed = simulate(sc)
+    print(res)
+    print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
+    print(f"wrote {path}")
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    out = reproduce(
+        args.out,
+        quick=args.quick,
+        from_result=args.from_result,
+        seed=args.seed,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    for key, v in out["verdicts"].items():
+        print(f"claim ({key}) {v['verdict']}: {v['numbers']}")
+    print(f"wrote {out['out_dir'] / 'report.md'}")
+    return 0
+
+
+def _cmd_init(args) -> int:
+    return cmd_init(args)
+
+
+def _versions() -> dict:
+    """Versions that produced a result, for the record in result.json."""
+    return {
+        "fuzzy_l1": _core.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the process exit status."""
+    args = build_parser().parse_args(argv)
+    handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
+    handlers["reproduce"] = _cmd_reproduce
+    handlers["init"] = _cmd_init
+    try:
+        return handlers[args.command](args)
+    except FuzzyL1Error as exc:
+        print(f"fuzzy-l1: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fuzzy-l1: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,269 @@
+"""Fuzzy gain schedules: a friendly description of a Mamdani system, compiled once into
+the Rust engine (exact centroid for piecewise-linear sets)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from .._native import _core
+from ..errors import ConfigError, ShapeError
+from .paper import (
+    PAPER_INPUT_TERMS,
+    PAPER_INPUT_UNIVERSE,
+    PAPER_OPERATORS,
+    PAPER_ORDER,
+    PAPER_OUTPUT_UNIVERSE,
+    PAPER_REFERENCE_PARAMS,
+    PAPER_RULE_TABLE,
+    PAPER_TERMS,
+    paper_output_mfs,
+)
+
+__all__ = ["Term", "FuzzyVariable", "FuzzyRule", "FuzzyGain", "table_rules"]
+
+#: Parameters per term kind; the kinds are the core's (a test checks the two agree).
+_PARAMS = {"triangle": 3, "trapezoid": 4, "gaussian": 2}
+TERM_KINDS: tuple[str, ...] = tuple(_core.KINDS["term"])
+
+
+@dataclass(frozen=True)
+class Term:
+    """A linguistic term: ``kind`` in triangle ``(l, c, h)``, trapezoid ``(a, b, c, d)``,
+    gaussian ``(mean, sigma)``."""
+
+    label: str
+    kind: Literal["triangle", "trapezoid", "gaussian"]
+    params: tuple
+
+    def __post_init__(self) -> None:
+        if self.kind not in TERM_KINDS:
+            raise ConfigError(
+                f"term {self.label!r}: kind {self.kind!r} is not one of {', '.join(TERM_KINDS)}",
+                field=f"fuzzy.{self.label}",
+            )
+        params = tuple(float(v) for v in np.ravel(np.asarray(self.params, dtype=float)))
+        if len(params) != _PARAMS[self.kind]:
+            raise ShapeError(
+                f"term {self.label!r}: a {self.kind} needs {_PARAMS[self.kind]} parameters, "
+                f"got {len(params)}",
+                field=f"fuzzy.{self.label}",
+            )
+        object.__setattr__(self, "params", params)
+
+
+@dataclass(frozen=True)
+class FuzzyVariable:
+    """A linguistic variable on ``universe = (lo, hi)`` with its terms."""
+
+    name: str
+    universe: tuple
+    terms: tuple
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
+        object.__setattr__(self, "terms", tuple(self.terms))
+        if not all(isinstance(t, Term) for t in self.terms):
+            raise ConfigError(f"{self.name}.terms: expected Term objects", field=self.name)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(t.label for t in self.terms)
+
+    def index(self, label: str, field: str) -> int:
+        try:
+            return self.labels.index(label)
+        except ValueError:
+            raise ConfigError(
+                f"{field}: unknown term {label!r} of {self.name!r}; known: "
+                f"{', '.join(self.labels)}",
+                field=field,
+            ) from None
+
+    def to_core(self) -> dict:
+        return {
+            "name": self.name,
+            "universe": list(self.universe),
+            "terms": [(t.label, t.kind, list(t.params)) for t in self.terms],
+        }
+
+
+@dataclass(frozen=True)
+class FuzzyRule:
+    """``IF inputs[i] IS antecedents[i] AND … THEN output IS consequent`` (weight in
+    [0, 1]); an antecedent ``None`` means "don't care"."""
+
+    antecedents: tuple
+    consequent: str
+    weight: float = 1.0
+
+
+def table_rules(table, rows, cols) -> tuple[FuzzyRule, ...]:
+    """The rules of a two-input table of output labels: ``table[i][j]`` is the output for
+    ``inputs[1]`` = ``rows[i]`` and ``inputs[0]`` = ``cols[j]`` (no checks: callers check
+    the shape and the labels with errors in their own terms)."""
+    return tuple(
+        FuzzyRule((cols[j], rows[i]), str(label))
+        for i, row in enumerate(table)
+        for j, label in enumerate(row)
+    )
+
+
+class FuzzyGain:
+    """A Mamdani fuzzy system whose crisp output is the L1 filter gain ``k``.
+
+    ``rules`` is a list of :class:`FuzzyRule`, or for two inputs a table of output labels
+    whose rows range over the terms of ``inputs[1]`` and columns over ``inputs[0]``, in
+    the order of their ``terms`` (the paper prints its table this way: rows Δe, columns e).
+    Operators: ``and_op`` min | product, ``implication`` min | product, ``aggregation``
+    max | bounded_sum (alias sum), ``defuzzifier`` centroid | bisector | mom |
+    weighted_average. ``resolution``: sample points used only for Gaussian output terms.
+    """
+
+    def __init__(
+        self,
+        inputs: Sequence[FuzzyVariable],
+        output: FuzzyVariable,
+        rules,
+        *,
+        and_op: str = "min",
+        implication: str = "min",
+        aggregation: str = "max",
+        defuzzifier: str = "centroid",
+        resolution: int = 1001,
+    ) -> None:
+        self.inputs = tuple(inputs)
+        self.output = output
+        self.rules = self._normalise_rules(rules)
+        self.operators = {
+            "and_op": and_op,
+            "implication": implication,
+            "aggregation": aggregation,
+            "defuzzifier": defuzzifier,
+            "resolution": int(resolution),
+        }
+        self.params: np.ndarray | None = None
+        core_rules = [
+            (
+                [
+                    None if a is None else v.index(a, f"fuzzy.rules[{r}]")
+                    for a, v in zip(rule.antecedents, self.inputs, strict=True)
+                ],
+                self.output.index(rule.consequent, f"fuzzy.rules[{r}]"),
+                float(rule.weight),
+            )
+            for r, rule in enumerate(self.rules)
+        ]
+        self.system = _core.FuzzySystem(
+            [v.to_core() for v in self.inputs], self.output.to_core(), core_rules, **self.operators
+        )
+
+    def _normalise_rules(self, rules) -> tuple[FuzzyRule, ...]:
+        rules = list(rules)
+        if rules and all(isinstance(r, FuzzyRule) for r in rules):
+            for i, r in enumerate(rules):
+                if len(r.antecedents) != len(self.inputs):
+                    raise ShapeError(
+                        f"fuzzy.rules[{i}]: {len(r.antecedents)} antecedents for "
+                        f"{len(self.inputs)} inputs",
+                        field=f"fuzzy.rules[{i}]",
+                    )
+            return tuple(rules)
+        if len(self.inputs) != 2:
+            raise ConfigError(
+                "fuzzy.rules: a rule table needs exactly two inputs; give FuzzyRule objects",
+                field="fuzzy.rules",
+            )
+        rows, cols = self.inputs[1].labels, self.inputs[0].labels
+        if len(rules) != len(rows) or any(len(row) != len(cols) for row in rules):
+            shape = (len(rules), *{len(row) for row in rules})
+            raise ShapeError(
+                f"fuzzy.rules: table must be {len(rows)} x {len(cols)} "
+                f"(rows {self.inputs[1].name}, columns {self.inputs[0].name}), got {shape}",
+                field="fuzzy.rules",
+            )
+        return table_rules(rules, rows, cols)
+
+    @classmethod
+    def paper(cls, params=None) -> FuzzyGain:
+        """The paper's controller (docs/MODEL.md §3–4) with the 9 output-MF parameters ``params``
+        (default: the hand-picked reference set). Raises if outside ``PAPER_BOUNDS``."""
+        p = PAPER_REFERENCE_PARAMS if params is None else params
+        arr = np.asarray(p, dtype=float)
+        if arr.shape != (9,):
+            raise ShapeError(
+                f"params: expected 9 output-MF parameters, got shape {arr.shape}",
+                field="params",
+            )
+        mfs = paper_output_mfs(arr)
+        terms = tuple(Term(label, "triangle", tuple(t)) for label, t in PAPER_INPUT_TERMS)
+        out_terms = tuple(
+            Term(label, "triangle", tuple(row)) for label, row in zip(PAPER_TERMS, mfs, strict=True)
+        )
+        e = FuzzyVariable("e", PAPER_INPUT_UNIVERSE, terms)
+        de = FuzzyVariable("de", PAPER_INPUT_UNIVERSE, terms)
+        out = FuzzyVariable("k", PAPER_OUTPUT_UNIVERSE, out_terms)
+        # Rules listed in term order (Z … VL) of de, then of e, as a table in term order.
+        order = {lab: i for i, lab in enumerate(PAPER_TERMS)}
+        rules = table_rules(PAPER_RULE_TABLE, PAPER_ORDER, PAPER_ORDER)
+        gain = cls.__new__(cls)
+        gain.inputs = (e, de)
+        gain.output = out
+        gain.rules = tuple(
+            sorted(rules, key=lambda r: (order[r.antecedents[1]], order[r.antecedents[0]]))
+        )
+        gain.operators = dict(PAPER_OPERATORS)
+        # The core's own paper system: it also accepts the box corner VL_l = VL_c = 8,
+        # where VL is a zero-width triangle that the general constructor rejects.
+        gain.system = _core.FuzzySystem.paper([float(v) for v in arr])
+        gain.params = arr.copy()
+        gain.params.setflags(write=False)
+        return gain
+
+    def evaluate(self, *inputs: float) -> float | None:
+        """Crisp gain for one point of normalised inputs, or None when no rule fires."""
+        return self.system.evaluate([float(v) for v in inputs])
+
+    def evaluate_many(self, points) -> np.ndarray:
+        """Gains for each row of ``points`` (shape ``(m, n_inputs)``); NaN where no rule
+        fires."""
+        arr = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=float)))
+        return np.asarray(self.system.evaluate_many(arr))
+
+    def surface(self, n: int = 101) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Control surface of a two-input system on an ``n × n`` grid over the input
+        universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``)."""
+        if len(self.inputs) != 2:
+            raise ConfigError("surface: needs a two-input system", field="inputs")
+        if n < 2:
+            raise ConfigError("surface: n must be >= 2", field="n")
+        a = np.linspace(*self.inputs[0].universe, n)
+        b = np.linspace(*self.inputs[1].universe, n)
+        x0, x1 = np.meshgrid(a, b)
+        k = self.evaluate_many(np.column_stack([x0.ravel(), x1.ravel()]))
+        return x0, x1, k.reshape(x0.shape)
+
+    @property
+    def output_mfs(self) -> np.ndarray:
+        """Output term parameters, one row per term (triangles: shape ``(n_terms, 3)``)."""
+        return np.array([t.params for t in self.output.terms])
+
+    def __reduce__(self):
+        if self.params is not None:
+            return (FuzzyGain.paper, (self.params.tolist(),))
+        return (_rebuild, (self.inputs, self.output, self.rules, self.operators))
+
+    def __repr__(self) -> str:
+        if self.params is not None:
+            return f"FuzzyGain.paper({np.array2string(self.params, precision=6, separator=', ')})"
+        return (
+            f"FuzzyGain({len(self.inputs)} inputs, {len(self.output.terms)} output terms, "
+            f"{len(self.rules)} rules)"
+        )
+
+
+def _rebuild(inputs, output, rules, operators) -> FuzzyGain:
+    return FuzzyGain(inputs, output, rules, **operators)

@@ -1,0 +1,146 @@
+"""Closed-loop simulation from Python: :func:`simulate`, :class:`SimResult`,
+:func:`cost_batch`.
+
+The heavy work runs in the Rust core with the interpreter lock released; Ctrl-C stops
+it within milliseconds and raises ``KeyboardInterrupt``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ._model.fuzzy_gain import FuzzyGain
+from ._model.scenario import Scenario
+from ._native import _core
+from ._plotting import plot_response
+from .errors import ConfigError, OutOfRangeError, ShapeError
+
+__all__ = ["SimResult", "simulate", "cost_batch", "resolve_gain"]
+
+
+@dataclass(frozen=True, eq=False)
+class SimResult:
+    """One closed-loop run, sampled every ``scenario.sample_dt``.
+
+    Arrays have one entry per sample (``t = 0`` included; fewer if the run diverged):
+    ``t`` (s), ``r``, ``y``, ``e = r − y``, ``u`` (total plant input ``u_ad − kmᵀx``),
+    ``u_ad``, ``k`` (the gain in force), ``x`` and ``x_hat`` (shape ``(n_samples, n)``),
+    ``omega_hat``, ``theta_hat``, ``sigma_hat``.
+    ``cost`` is the objective J (or the finite divergence penalty), ``metrics`` a dict of
+    ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step), TV(u), k range and
+    event counts.
+    """
+
+    scenario: Scenario
+    gain: FuzzyGain | None
+    t: np.ndarray
+    r: np.ndarray
+    y: np.ndarray
+    e: np.ndarray
+    u: np.ndarray
+    u_ad: np.ndarray
+    k: np.ndarray
+    x: np.ndarray
+    x_hat: np.ndarray
+    omega_hat: np.ndarray
+    theta_hat: np.ndarray
+    sigma_hat: np.ndarray
+    cost: float
+    metrics: dict[str, Any] = field(default_factory=dict)
+    diverged: bool = False
+    t_diverged: float | None = None
+
+    @property
+    def label(self) -> str:
+        """``"fixed k = …"`` or ``"fuzzy"``, for legends and tables."""
+        if self.gain is None:
+            return f"fixed k = {self.scenario.schedule.k_fixed:g}"
+        return "fuzzy"
+
+    def __repr__(self) -> str:
+        state = f"diverged at t = {self.t_diverged:.4g} s" if self.diverged else "ok"
+        return (
+            f"SimResult({self.scenario.name!r}, {self.label}, J = {self.cost:.6g}, "
+            f"max|u| = {self.metrics.get('max_abs_u', float('nan')):.4g}, {state}, "
+            f"{len(self.t)} samples)"
+        )
+
+    def plot(self, **kwargs):
+        """Response figure (r and y, u, k, e); see :func:`fuzzy_l1.plotting.plot_response`."""
+        return plot_response([self], **kwargs)
+
+
+def resolve_gain(gain) -> FuzzyGain | None:
+    """``None`` (fixed gain), a :class:`FuzzyGain`, or 9 paper output-MF parameters."""
+    if gain is None or isinstance(gain, FuzzyGain):
+        return gain
+    if isinstance(gain, (str, bytes, dict)):
+        raise ConfigError(
+            "gain: expected None, a FuzzyGain or 9 output-MF parameters", field="gain"
+        )
+    return FuzzyGain.paper(gain)
+
+
+def _check_scenario(scenario) -> Scenario:
+    if not isinstance(scenario, Scenario):
+        raise ConfigError(
+            f"scenario: expected a Scenario, got {type(scenario).__name__}", field="scenario"
+        )
+    return scenario
+
+
+def simulate(scenario: Scenario, gain=None) -> SimResult:
+    """Runs ``scenario`` with the fixed gain (``gain=None``), a :class:`FuzzyGain`, or the
+    paper FLC with the 9 output-MF parameters ``gain`` (array-like of length 9)."""
+    scenario = _check_scenario(scenario)
+    g = resolve_gain(gain)
+    raw = _core.simulate(scenario.model, None if g is None else g.system, True)
+    return SimResult(
+        scenario=scenario,
+        gain=g,
+        cost=float(raw["cost"]),
+        metrics=dict(raw["metrics"]),
+        diverged=bool(raw["diverged"]),
+        t_diverged=raw["t_diverged"],
+        **{k: raw[k] for k in _ARRAYS},
+    )
+
+
+_ARRAYS = (
+    "t",
+    "r",
+    "y",
+    "e",
+    "u",
+    "u_ad",
+    "k",
+    "x",
+    "x_hat",
+    "omega_hat",
+    "theta_hat",
+    "sigma_hat",
+)
+
+
+def _check_workers(workers) -> int | None:
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise OutOfRangeError(f"workers: {workers!r} must be an integer >= 1", field="workers")
+    return int(workers)
+
+
+def cost_batch(scenario: Scenario, params, *, workers: int | None = None) -> np.ndarray:
+    """Objective ``J`` of the paper FLC for every row of ``params`` (shape ``(n, 9)``),
+    evaluated in parallel on ``workers`` threads (default: all cores, or
+    ``RAYON_NUM_THREADS``). Returns shape ``(n,)``; diverging rows get the finite penalty
+    ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``."""
+    scenario = _check_scenario(scenario)
+    workers = _check_workers(workers)
+    arr = np.asarray(params, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 9:
+        raise ShapeError(f"params: expected shape (n, 9), got {arr.shape}", field="params")
+    return np.asarray(_core.cost_batch(scenario.model, np.ascontiguousarray(arr), workers))

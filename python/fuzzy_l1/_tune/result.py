@@ -1,0 +1,168 @@
+"""The result of :func:`fuzzy_l1.optimize`, in the style of scipy's ``OptimizeResult``.
+
+:class:`OptimizeResult` is a ``dict`` with attribute access. Keys set by ``optimize``:
+
+=================== ====================================================================
+``x``               ``(D,)`` best parameters found
+``fun``             cost at ``x`` (float)
+``nit``             generations completed (``tell`` calls, counting resumed ones)
+``nfev``            cost evaluations (``nit * n_particles``)
+``success``         ``True`` for every normal termination (see ``message``)
+``status``          0 iterations reached, 1 stalled, 2 stopped by callback, 3 time limit
+``message``         why the run ended
+``history``         list of per-generation dicts ``generation, best, mean, worst,
+                    inertia, elapsed`` (``elapsed`` in seconds since the run started)
+``population``      ``(N, D)`` positions evaluated in the last generation
+``population_costs`` ``(N,)`` their costs
+``problem``         ``"paper"`` (scenario costs) or ``"objective"`` (user objective)
+``gain``            ``FuzzyGain.paper(x)`` in paper mode, ``None`` with ``objective=``
+``output_mfs``      ``(5, 3)`` ``paper_output_mfs(x)`` in paper mode, else ``None``
+``scenario``        the scenario optimised (``None`` with ``objective=``)
+``settings``        the PSO constants, ``n_particles``, ``iters``, ``seed`` (int or ``None``)
+``elapsed``         wall-clock seconds, counting resumed segments
+=================== ====================================================================
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._model.fuzzy_gain import FuzzyGain
+from .._plotting import plot_convergence
+from ..errors import ConfigError
+
+__all__ = ["OptimizeResult", "to_jsonable"]
+
+_ARRAY_KEYS = ("x", "population", "population_costs", "output_mfs")
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Recursively turn numpy arrays/scalars and tuples into JSON-friendly Python values.
+
+    Objects with a ``to_dict()`` method are replaced by its result, dataclass instances
+    by a dict of their fields; anything else unknown becomes its ``repr``.
+    """
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    to_dict = getattr(obj, "to_dict", None)
+    if callable(to_dict):
+        return to_jsonable(to_dict())
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: to_jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    return repr(obj)
+
+
+class OptimizeResult(dict):
+    """Outcome of an optimisation: a ``dict`` whose keys are also attributes.
+
+    In paper mode (no ``objective``), ``gain`` is rebuilt from ``x`` on first access after
+    :meth:`from_json`.
+    """
+
+    def __getattr__(self, name: str) -> Any:
+        if name == "gain" and "gain" not in self and self.get("problem") == "paper":
+            self["gain"] = self._rebuild_gain()
+        try:
+            return self[name]
+        except KeyError as exc:
+            raise AttributeError(name) from exc
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        self[name] = value
+
+    def __delattr__(self, name: str) -> None:
+        try:
+            del self[name]
+        except KeyError as exc:
+            raise AttributeError(name) from exc
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(super().__dir__()) | set(self.keys()))
+
+    # ------------------------------------------------------------------ views
+    def plot(self, **kwargs: Any) -> Any:
+        """PSO convergence figure; see :func:`fuzzy_l1.plotting.plot_convergence`."""
+        return plot_convergence(self, **kwargs)
+
+    def history_array(self, key: str = "best") -> NDArray[np.float64]:
+        """``(nit,)`` array of one history column (``"best"``, ``"mean"``, ``"worst"``,
+        ``"inertia"``, ``"elapsed"`` or ``"generation"``)."""
+        hist = self.get("history") or []
+        if hist and key not in hist[0]:
+            raise ConfigError(f"history has no column {key!r}; have {sorted(hist[0])}", "key")
+        return np.array([h[key] for h in hist], dtype=np.float64)
+
+    def _rebuild_gain(self) -> Any:
+        return FuzzyGain.paper(np.asarray(self["x"], dtype=np.float64))
+
+    # ------------------------------------------------------------------ JSON
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-friendly plain dict (arrays as lists; ``gain`` dropped, it is rebuilt
+        from ``x``; ``scenario`` via its ``to_dict()`` when it has one)."""
+        out = {k: to_jsonable(v) for k, v in self.items() if k != "gain"}
+        # JSON has no inf/nan; they only appear for runs that evaluated nothing.
+        if isinstance(out.get("fun"), float) and not math.isfinite(out["fun"]):
+            out["fun"] = None
+        return out
+
+    def to_json(self, path: str | os.PathLike[str]) -> None:
+        """Write :meth:`to_dict` to ``path`` as JSON (floats round-trip exactly)."""
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+
+    @classmethod
+    def from_json(cls, path: str | os.PathLike[str]) -> OptimizeResult:
+        """Read a result written by :meth:`to_json`; arrays come back as float64 ndarrays."""
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        res = cls(data)
+        for key in _ARRAY_KEYS:
+            if res.get(key) is not None:
+                res[key] = np.array(res[key], dtype=np.float64)
+        if res.get("fun", 0.0) is None:
+            res["fun"] = math.inf
+        if res.get("problem") != "paper":
+            res["gain"] = None  # paper mode rebuilds it lazily from x, see __getattr__
+        return res
+
+    # ------------------------------------------------------------------ display
+    def __repr__(self) -> str:
+        if not self:
+            return f"{type(self).__name__}()"
+        order = ["message", "success", "status", "fun", "x", "nit", "nfev", "elapsed"]
+        keys = [k for k in order if k in self] + sorted(k for k in self if k not in order)
+        width = max(map(len, keys)) + 1
+        lines = []
+        for k in keys:
+            v = self[k]
+            if k == "history" and isinstance(v, list):
+                text = f"[{len(v)} generations]"
+            elif isinstance(v, np.ndarray) and v.ndim > 1 and v.size > 20:
+                text = f"<{v.dtype} array of shape {v.shape}>"
+            elif isinstance(v, np.ndarray):
+                text = np.array2string(v, precision=6, threshold=20, separator=", ")
+                text = text.replace("\n", "\n" + " " * (width + 2))
+            else:
+                text = repr(v)
+                if isinstance(v, dict):
+                    text = "{" + ", ".join(f"{a}: {b!r}" for a, b in v.items()) + "}"
+                if len(text) > 200:
+                    text = text[:197] + "..."
+            lines.append(f"{k.rjust(width)}: {text}")
+        return "\n".join(lines)
+
+    __str__ = __repr__

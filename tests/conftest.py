@@ -1,0 +1,35 @@
+"""Shared set-up of the test suite.
+
+The folders mirror the package's layers: ``model/`` (scenario, reference, expressions,
+fuzzy systems, kinds), ``simulation/`` (the closed loop, adaptation, integrators),
+``plotting/``, ``io/`` (scenario and experiment files), ``tune/`` (swarm and driver),
+``app/`` (command line, paper reproduction) and ``oracles/`` (the core against
+independent implementations). Test-only helper modules (``oracles/_fuzzy_reference.py``,
+``oracles/reference_loop.py``, ``tune/_objectives.py``) and the benchmark peers are
+importable by name through pytest's ``pythonpath`` setting in pyproject.toml.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+#: The repository root (examples/, benches/, docs/ hang off it).
+ROOT = Path(__file__).resolve().parents[1]
+
+# Figures render off-screen, also in the subprocesses the CLI and example tests start.
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    """The repository root."""
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def examples_dir() -> Path:
+    """``examples/``: the scripts and scenario files shipped with the project."""
+    return ROOT / "examples"
