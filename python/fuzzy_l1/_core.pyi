@@ -26,6 +26,7 @@ __all__ = [
     "PAPER_BOUNDS",
     "PAPER_REFERENCE_PARAMS",
     "paper_family_mfs",
+    "paper_model",
     "PAPER_PARAM_NAMES",
     "PAPER_TERMS",
     "PAPER_INPUT_MFS",
@@ -291,6 +292,9 @@ def paper_output_mfs(params: NDArray[np.float64] | list[float]) -> list[list[flo
 
 def paper_family_mfs(params: list[float]) -> list[list[float]]:
     """The five output triangles of the paper family from any 9 numbers (no checks)."""
+
+def paper_model(case: int) -> Model:
+    """The core's own definition of paper case 1, 2 or 3 (8 s, RK4), designed."""
 
 def expr_eval(
     source: str,

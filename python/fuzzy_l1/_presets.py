@@ -2,7 +2,9 @@
 (§4).
 
 The shipped files ``fuzzy_l1/data/paper_case{1,2,3}.toml`` are the package's one
-definition of the three cases: :func:`paper_scenario` reads them. The constants of the
+definition of the three cases: :func:`paper_scenario` reads them. They are exactly what
+``Experiment.to_toml`` writes, and they design the same models as the core's own
+definition (``ModelSpec::paper``, exposed as ``_core.paper_model``); tests check both. The constants of the
 output family come from the core (:mod:`fuzzy_l1._model.paper`) and are re-exported here.
 """
 

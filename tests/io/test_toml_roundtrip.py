@@ -13,6 +13,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import fuzzy_l1 as f
+from fuzzy_l1 import _core
 from fuzzy_l1 import errors as E
 
 
@@ -49,6 +50,18 @@ def test_shipped_files_are_the_paper_cases(case):
     scenario, gain, pso = exp
     assert gain.params is not None and np.array_equal(gain.params, f.PAPER_REFERENCE_PARAMS)
     assert (pso.n_particles, pso.iters) == (150, 100)
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_shipped_files_design_the_cores_paper_cases(case):
+    """The core keeps its own definition of the cases (ModelSpec::paper, for the Rust tests
+    and benches); the shipped file designs exactly the same model, and case 1 costs the
+    same to the last bit."""
+    mine, core = f.paper_scenario(case).model, _core.paper_model(case)
+    for name in ("n", "km", "am", "p", "kg", "poles", "n_samples", "n_ticks"):
+        assert getattr(mine, name) == getattr(core, name), name
+    if case == 1:
+        assert _core.cost(core, None) == f.simulate(f.paper_scenario(1)).cost
 
 
 def test_paper_scenario_costs_are_unchanged():
