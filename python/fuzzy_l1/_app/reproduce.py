@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .. import _plotting as plotting
+from .._jsonable import to_jsonable
 from .._native import _core
 from .._presets import (
     PAPER_BOUNDS,
@@ -41,7 +42,7 @@ from .._presets import (
 )
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from .._tune.result import OptimizeResult, to_jsonable
+from .._tune.result import OptimizeResult
 from . import paper_report as pr
 
 __all__ = ["reproduce", "FIGURES", "DPI"]

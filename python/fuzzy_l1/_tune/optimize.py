@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, check_bounds, check_int, check_real
+from .._jsonable import to_jsonable
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import PAPER_BOUNDS, paper_output_mfs
 from .._presets import paper_scenario
@@ -34,7 +35,7 @@ from ..errors import CheckpointError, ConfigError, ShapeError
 from .checkpoint import check_fingerprint, load_checkpoint, save_checkpoint
 from .evaluate import Objective, evaluator
 from .pso import ParticleSwarm
-from .result import OptimizeResult, to_jsonable
+from .result import OptimizeResult
 
 __all__ = ["optimize"]
 

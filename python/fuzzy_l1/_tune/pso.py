@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, check_bounds, check_int, check_real
+from .._jsonable import from_tagged, to_jsonable
 from ..errors import ConfigError, NonFiniteError, OutOfRangeError, ShapeError
 
 __all__ = ["STATE_VERSION", "ParticleSwarm"]
@@ -46,26 +47,6 @@ def make_rng(rng: int | np.random.Generator | None, field: str = "rng") -> np.ra
     if rng < 0:
         raise OutOfRangeError(f"{field} seed must be >= 0, got {rng!r}", field)
     return np.random.default_rng(int(rng))
-
-
-def _encode(obj: Any) -> Any:
-    """Make a bit-generator state JSON-safe; arrays become tagged lists of ints."""
-    if isinstance(obj, dict):
-        return {k: _encode(v) for k, v in obj.items()}
-    if isinstance(obj, np.ndarray):
-        return {"__ndarray__": obj.tolist(), "dtype": str(obj.dtype)}
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
-def _decode(obj: Any) -> Any:
-    """Inverse of :func:`_encode`."""
-    if isinstance(obj, dict):
-        if "__ndarray__" in obj:
-            return np.array(obj["__ndarray__"], dtype=obj["dtype"])
-        return {k: _decode(v) for k, v in obj.items()}
-    return obj
 
 
 def _floats_or_none(a: FloatArray) -> list[float | None]:
@@ -250,7 +231,7 @@ class ParticleSwarm:
             "pbest_cost": _floats_or_none(self.pbest_cost),
             "best_x": None if self.best_x is None else self.best_x.tolist(),
             "best_cost": self.best_cost if math.isfinite(self.best_cost) else None,
-            "rng": _encode(self._rng.bit_generator.state),
+            "rng": to_jsonable(self._rng.bit_generator.state, tagged=True),
         }
 
     @classmethod
@@ -300,7 +281,7 @@ class ParticleSwarm:
             swarm.iteration = check_int(state["iteration"], "state.iteration", 0)
             if (swarm.best_x is None) != (swarm.iteration == 0):
                 raise ConfigError("state: best_x must be set exactly when iteration > 0", "state")
-            rs = _decode(state["rng"])
+            rs = from_tagged(state["rng"])
             bit_gen = getattr(np.random, rs["bit_generator"])()
             bit_gen.state = rs
             swarm._rng = np.random.Generator(bit_gen)

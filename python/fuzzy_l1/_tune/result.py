@@ -25,7 +25,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -35,37 +34,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._jsonable import to_jsonable
 from .._model.fuzzy_gain import FuzzyGain
 from .._plotting import plot_convergence
 from ..errors import ConfigError
 
-__all__ = ["OptimizeResult", "to_jsonable"]
+__all__ = ["OptimizeResult"]
 
 _ARRAY_KEYS = ("x", "population", "population_costs", "output_mfs")
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Recursively turn numpy arrays/scalars and tuples into JSON-friendly Python values.
-
-    Objects with a ``to_dict()`` method are replaced by its result, dataclass instances
-    by a dict of their fields; anything else unknown becomes its ``repr``.
-    """
-    if obj is None or isinstance(obj, (bool, int, float, str)):
-        return obj
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    to_dict = getattr(obj, "to_dict", None)
-    if callable(to_dict):
-        return to_jsonable(to_dict())
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {f.name: to_jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-    return repr(obj)
 
 
 class OptimizeResult(dict):
