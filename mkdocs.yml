@@ -36,6 +36,7 @@ exclude_docs: |
   build.sh
 
 hooks:
+  - docs/_hooks/fences.py
   - docs/_hooks/math.py
   - docs/_hooks/cli_reference.py
   - docs/_hooks/gallery.py

@@ -24,6 +24,11 @@ SHOTS = ROOT / "build" / "screenshots"
 PAGES = ("index.html", "tutorial.html", "MODEL.html", "api.html", "gallery.html")
 
 
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # noqa: A002 (the base class's name)
+        pass
+
+
 def _need(condition: bool, why: str) -> None:
     if condition:
         return
@@ -35,10 +40,7 @@ def _need(condition: bool, why: str) -> None:
 @pytest.fixture(scope="module")
 def server():
     _need((SITE / "index.html").is_file(), f"no built site at {SITE} (run docs/build.sh)")
-    handler = functools.partial(
-        http.server.SimpleHTTPRequestHandler, directory=str(SITE)
-    )
-    handler.log_message = lambda *a, **k: None  # keep pytest output clean
+    handler = functools.partial(_QuietHandler, directory=str(SITE))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()
