@@ -65,6 +65,6 @@ class ScenarioFileError(ConfigError):
     :class:`DesignError`, and also carry ``path``; their message starts with the file.)
     """
 
-    def __init__(self, message: str, field: str | None = None, path: str | None = None):
+    def __init__(self, message: str, field: str | None = None, path: str | None = None) -> None:
         super().__init__(message, field)
         self.path = path
