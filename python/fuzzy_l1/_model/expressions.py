@@ -3,10 +3,12 @@ rate of a reference expression (docs/EXPRESSIONS.md has the language)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._checks import FloatArray
 from .._native import _core
 
 __all__ = ["evaluate", "rate"]
@@ -15,19 +17,19 @@ __all__ = ["evaluate", "rate"]
 def evaluate(
     source: str,
     *,
-    x: Any = None,
-    z: Any = 0.0,
-    t: Any = 0.0,
-    u: Any = 0.0,
-    context: str = "plant",
+    x: ArrayLike | None = None,
+    z: ArrayLike = 0.0,
+    t: ArrayLike = 0.0,
+    u: ArrayLike = 0.0,
+    context: Literal["plant", "drive", "reference"] = "plant",
     field: str = "expr",
-) -> np.ndarray:
+) -> FloatArray:
     """Compiles ``source`` (context ``"plant"``: ``f(x, z, t, u)``, ``"drive"``:
     ``v(x, t)``, ``"reference"``: ``r(t)``) and evaluates it on the broadcast inputs.
     ``x`` has shape ``(..., n)`` (``n`` = plant order; ``xi`` beyond it is an error);
     ``z``, ``t``, ``u`` broadcast against ``x[..., 0]``. Returns the broadcast shape.
     Division by zero and the like give inf/NaN, as in the simulator."""
-    xa = np.zeros((1, 0)) if x is None else np.asarray(x, dtype=float)
+    xa = np.zeros((1, 0)) if x is None else np.asarray(x, dtype=np.float64)
     if xa.ndim == 0:
         xa = xa.reshape(1)
     n = xa.shape[-1]
@@ -35,8 +37,8 @@ def evaluate(
     rows = int(np.prod(shape, dtype=int))
     xb = np.ascontiguousarray(np.broadcast_to(xa, (*shape, n)).reshape(rows, n))
 
-    def col(v):
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), shape).ravel())
+    def col(v: ArrayLike) -> FloatArray:
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(v, np.float64), shape).ravel())
 
     out = _core.expr_eval(source, context, xb, col(z), col(t), col(u), field)
     return np.asarray(out).reshape(shape)

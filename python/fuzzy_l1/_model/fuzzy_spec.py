@@ -10,10 +10,13 @@ bit-for-bit with ``cost_batch``.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._checks import FloatArray
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term, table_rules
@@ -35,14 +38,15 @@ _PAPER_PARAMS = tuple(float(v) for v in PAPER_REFERENCE_PARAMS)
 _OPERATORS = {k: v for k, v in PAPER_OPERATORS.items() if k != "resolution"}
 
 
-def paper_family_triangles(params) -> np.ndarray:
-    """The five output triangles (rows Z, VS, S, L, VL) of docs/MODEL.md §4 from the 9 parameters,
-    without the bounds check of :func:`fuzzy_l1.paper_output_mfs`. Shape (5, 3)."""
-    p = np.asarray(params, dtype=float)
+def paper_family_triangles(params: ArrayLike) -> FloatArray:
+    """The five output triangles ``[l, c, h]`` (rows Z, VS, S, L, VL; 1/s) of docs/MODEL.md §4
+    from the 9 parameters ``params`` (shape (9,)), without the bounds check of
+    :func:`fuzzy_l1.paper_output_mfs`. Shape (5, 3)."""
+    p = np.asarray(params, dtype=np.float64)
     if p.shape != (9,):
         raise ShapeError(f"fuzzy.output.params: expected 9 numbers, got shape {p.shape}",
                          field="fuzzy.output.params")  # fmt: skip
-    return np.array(_core.paper_family_mfs([float(v) for v in p]))
+    return np.array(_core.paper_family_mfs([float(v) for v in p]), dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -51,8 +55,8 @@ class PaperOutput:
     together by the 9 parameters ``params`` (order of ``PAPER_PARAM_NAMES``)."""
 
     name: str = "k"
-    universe: tuple = PAPER_OUTPUT_UNIVERSE
-    params: tuple = _PAPER_PARAMS
+    universe: tuple[float, float] = PAPER_OUTPUT_UNIVERSE
+    params: tuple[float, ...] = _PAPER_PARAMS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
@@ -60,7 +64,9 @@ class PaperOutput:
         object.__setattr__(self, "params", tuple(float(v) for v in np.asarray(self.params)))
         del tri
 
-    def variable(self, params=None) -> FuzzyVariable:
+    def variable(self, params: ArrayLike | None = None) -> FuzzyVariable:
+        """The output :class:`FuzzyVariable` of the five triangles (1/s) for the 9
+        parameters ``params`` (shape (9,); default: ``self.params``)."""
         tri = paper_family_triangles(self.params if params is None else params)
         terms = tuple(
             Term(lab, "triangle", tuple(row)) for lab, row in zip(PAPER_TERMS, tri, strict=True)
@@ -87,17 +93,17 @@ class FuzzySpec:
     :class:`FuzzyRule`. Operators as for :class:`FuzzyGain`.
     """
 
-    inputs: tuple
+    inputs: tuple[FuzzyVariable, ...]
     output: FuzzyVariable | PaperOutput
-    rules: tuple
-    rule_rows: tuple | None = None
-    rule_columns: tuple | None = None
+    rules: tuple[tuple[str, ...], ...] | tuple[FuzzyRule, ...]
+    rule_rows: tuple[str, ...] | None = None
+    rule_columns: tuple[str, ...] | None = None
     and_op: str = "min"
     implication: str = "min"
     aggregation: str = "max"
     defuzzifier: str = "centroid"
     resolution: int = 1001
-    _rules: tuple = field(default=(), init=False, repr=False, compare=False)
+    _rules: tuple[FuzzyRule, ...] = field(default=(), init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "inputs", tuple(self.inputs))
@@ -115,8 +121,10 @@ class FuzzySpec:
         self.gain()  # validates terms, labels and operators in the core
 
     @classmethod
-    def paper(cls, params=None) -> FuzzySpec:
-        """The paper's controller (docs/MODEL.md §3–4), its table in the printed order (VL … Z)."""
+    def paper(cls, params: Iterable[float] | None = None) -> FuzzySpec:
+        """The paper's controller (docs/MODEL.md §3–4), its table in the printed order (VL … Z),
+        with the 9 output parameters ``params`` (shape (9,), 1/s; default: the
+        hand-picked set)."""
         p = _PAPER_PARAMS if params is None else tuple(float(v) for v in params)
         return cls(
             inputs=_paper_inputs(),
@@ -128,21 +136,24 @@ class FuzzySpec:
 
     # ------------------------------------------------------------------------------------
     def _normalised_rules(self) -> tuple[FuzzyRule, ...]:
-        if self.rules and all(isinstance(r, FuzzyRule) for r in self.rules):
+        listed = tuple(r for r in self.rules if isinstance(r, FuzzyRule))
+        if self.rules and len(listed) == len(self.rules):
             if self.rule_rows is not None or self.rule_columns is not None:
                 raise ConfigError(
                     "fuzzy.rule_rows: only used with a rule table", field="fuzzy.rule_rows"
                 )
-            return self.rules
+            return listed
         if len(self.inputs) != 2:
             raise ConfigError(
                 "fuzzy.rules: a rule table needs exactly two inputs", field="fuzzy.rules"
             )
         rows = self._order("rule_rows", self.inputs[1])
         cols = self._order("rule_columns", self.inputs[0])
-        table = self.rules
-        if len(table) != len(rows) or any(
-            not isinstance(r, tuple) or len(r) != len(cols) for r in table
+        table = tuple(r for r in self.rules if isinstance(r, tuple))
+        if (
+            len(table) != len(self.rules)
+            or len(table) != len(rows)
+            or any(len(r) != len(cols) for r in table)
         ):
             raise ShapeError(
                 f"fuzzy.rules: the table must be {len(rows)} rows ({self.inputs[1].name}) x "
@@ -161,7 +172,7 @@ class FuzzySpec:
         return table_rules(table, rows, cols)
 
     def _order(self, name: str, var: FuzzyVariable) -> tuple[str, ...]:
-        order = getattr(self, name)
+        order: tuple[str, ...] | None = getattr(self, name)
         if order is None:
             return var.labels
         if sorted(order) != sorted(var.labels):
@@ -174,6 +185,7 @@ class FuzzySpec:
 
     @property
     def output_labels(self) -> tuple[str, ...]:
+        """The labels of the output terms."""
         if isinstance(self.output, PaperOutput):
             return PAPER_TERMS
         return self.output.labels
@@ -197,26 +209,30 @@ class FuzzySpec:
                 return False
         return sorted(map(_rule_key, self._rules)) == _PAPER_RULE_KEYS
 
-    def with_params(self, params) -> FuzzySpec:
-        """The same spec with other output parameters (tunable specs only)."""
-        if not self.tunable:
+    def with_params(self, params: Iterable[float]) -> FuzzySpec:
+        """The same spec with the 9 output parameters ``params`` (1/s; tunable specs only)."""
+        out = self.output
+        if not isinstance(out, PaperOutput):
             raise ConfigError(
                 "fuzzy.output: explicit terms have no parameters to set", field="fuzzy.output"
             )
-        return replace(self, output=replace(self.output, params=tuple(float(v) for v in params)))
+        return replace(self, output=replace(out, params=tuple(float(v) for v in params)))
 
-    def gain(self, params=None) -> FuzzyGain:
-        """The compiled :class:`FuzzyGain` (with output parameters ``params`` if given)."""
-        if self.tunable:
-            p = self.output.params if params is None else params
+    def gain(self, params: ArrayLike | None = None) -> FuzzyGain:
+        """The compiled :class:`FuzzyGain` (with the 9 output parameters ``params``, shape
+        (9,), if given; tunable specs only)."""
+        out = self.output
+        output: FuzzyVariable
+        if isinstance(out, PaperOutput):
+            p = out.params if params is None else params
             if self.is_paper:
                 try:
-                    return FuzzyGain.paper(np.asarray(p, dtype=float))
+                    return FuzzyGain.paper(np.asarray(p, dtype=np.float64))
                 except ConfigError:
                     pass  # outside the paper box: the general engine decides
-            output = self.output.variable(p)
+            output = out.variable(p)
         else:
-            output = self.output
+            output = out
         return FuzzyGain(
             self.inputs,
             output,
@@ -229,7 +245,7 @@ class FuzzySpec:
         )
 
 
-def _rule_key(r: FuzzyRule):
+def _rule_key(r: FuzzyRule) -> tuple[tuple[str | None, ...], str, float]:
     return (tuple(r.antecedents), r.consequent, float(r.weight))
 
 

@@ -7,7 +7,9 @@ turns the core's lists into read-only numpy arrays and tuples.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._checks import FloatArray
 from .._native import _core
 
 __all__ = [
@@ -25,14 +27,14 @@ __all__ = [
 ]
 
 #: Box bounds of the 9 tuned output-MF parameters, shape (9, 2): ``[lower, upper]``.
-PAPER_BOUNDS: np.ndarray = np.array(_core.PAPER_BOUNDS, dtype=float)
+PAPER_BOUNDS: FloatArray = np.array(_core.PAPER_BOUNDS, dtype=float)
 PAPER_BOUNDS.setflags(write=False)
 
 #: Names of the 9 parameters, in order.
 PAPER_PARAM_NAMES: tuple[str, ...] = tuple(_core.PAPER_PARAM_NAMES)
 
 #: The hand-picked reference set (box mid-points, ``VS_l = 0``).
-PAPER_REFERENCE_PARAMS: np.ndarray = np.array(_core.PAPER_REFERENCE_PARAMS, dtype=float)
+PAPER_REFERENCE_PARAMS: FloatArray = np.array(_core.PAPER_REFERENCE_PARAMS, dtype=float)
 PAPER_REFERENCE_PARAMS.setflags(write=False)
 
 #: Term labels of every paper variable, in term order (Z … VL).
@@ -57,11 +59,13 @@ PAPER_ORDER: tuple[str, ...] = tuple(_core.PAPER_TABLE_ORDER)
 PAPER_RULE_TABLE: tuple[tuple[str, ...], ...] = tuple(tuple(r) for r in _core.PAPER_RULE_TABLE)
 
 #: Mamdani operators of the paper's controller (keyword arguments of ``FuzzyGain``).
-PAPER_OPERATORS: dict = dict(_core.PAPER_OPERATORS)
+PAPER_OPERATORS: _core.PaperOperators = _core.PAPER_OPERATORS.copy()
 
 
-def paper_output_mfs(params) -> np.ndarray:
+def paper_output_mfs(params: ArrayLike) -> FloatArray:
     """The five output triangles ``[l, c, h]`` (rows Z, VS, S, L, VL), shape (5, 3),
-    built from the 9 free parameters (docs/MODEL.md §4). Raises if a parameter is outside
+    built from the 9 free parameters ``params`` (shape (9,), 1/s; docs/MODEL.md §4). Raises if a parameter is outside
     :data:`PAPER_BOUNDS`."""
-    return np.asarray(_core.paper_output_mfs(np.asarray(params, dtype=float)))
+    return np.asarray(
+        _core.paper_output_mfs(np.asarray(params, dtype=np.float64)), dtype=np.float64
+    )

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import check_bounds, check_int, check_real
+from .._checks import FloatArray, check_bounds, check_int, check_real
 from ..errors import ConfigError
 from .paper import PAPER_BOUNDS
 
@@ -24,7 +24,7 @@ class PsoSettings:
     n_particles: int = 150
     iters: int = 100
     seed: int | None = 0
-    bounds: tuple | None = None
+    bounds: tuple[tuple[float, float], ...] | None = None
     w0: float = 1.0
     inertia_decay: float = 0.99
     c1: float = 2.0
@@ -43,7 +43,8 @@ class PsoSettings:
                     f"pso.bounds: the tuned output family has 9 parameters, got {arr.shape[0]} rows",
                     field="pso.bounds",
                 )
-            object.__setattr__(self, "bounds", tuple(tuple(float(v) for v in r) for r in arr))
+            box = tuple((float(r[0]), float(r[1])) for r in arr)
+            object.__setattr__(self, "bounds", box)
         for name, low, high, open_ in (
             ("w0", 0.0, None, False),
             ("inertia_decay", 0.0, 1.0, True),
@@ -54,7 +55,7 @@ class PsoSettings:
             v = check_real(getattr(self, name), f"pso.{name}", low=low, high=high, low_open=open_)
             object.__setattr__(self, name, v)
 
-    def box(self) -> np.ndarray:
+    def box(self) -> FloatArray:
         """The ``(9, 2)`` box of the tuned parameters (``PAPER_BOUNDS`` when unset)."""
         return np.array(self.bounds if self.bounds is not None else PAPER_BOUNDS, dtype=float)
 

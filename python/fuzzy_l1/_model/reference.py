@@ -25,11 +25,12 @@ import csv
 import dataclasses
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NoReturn, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .._checks import number
+from .._checks import FloatArray, number
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 
@@ -53,7 +54,7 @@ REFERENCE_FIELDS: dict[str, tuple[str, ...]] = {
 _NUMBERS = ("amplitude", "omega", "phase", "offset", "value", "start", "period", "rise")
 
 
-def _fail(name: str, message: str, cls=ConfigError):
+def _fail(name: str, message: str, cls: type[ConfigError] = ConfigError) -> NoReturn:
     raise cls(f"reference.{name}: {message}", field=f"reference.{name}")
 
 
@@ -76,11 +77,11 @@ class Reference:
     start: float = 0.0
     period: float = 10.0
     rise: float = 0.5
-    terms: tuple = ()
+    terms: tuple[Reference, ...] = ()
     expr: str | None = None
     rate_expr: str | None = None
-    times: tuple | None = None
-    values: tuple | None = None
+    times: tuple[float, ...] | None = None
+    values: tuple[float, ...] | None = None
     interpolation: str = "pchip"
 
     def __post_init__(self) -> None:
@@ -129,24 +130,26 @@ class Reference:
         times, values = read_csv_columns(path, time_column, value_column)
         return cls(kind="sampled", times=times, values=values, interpolation=interpolation)
 
-    def to_core(self) -> dict:
+    def to_core(self) -> _core.ReferenceSpec:
         """The plain layout the core reads (every field; the core reads those of ``kind``)."""
         d = dataclasses.asdict(self)
         d["terms"] = [t.to_core() for t in self.terms]
-        return d
+        # The fields are checked above, so the dict has the layout the core expects.
+        return cast("_core.ReferenceSpec", d)
 
-    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
-        """``(r(t), ṙ(t))`` for an array of times (s), exactly as the simulator sees them."""
-        arr = np.ascontiguousarray(np.asarray(t, dtype=float))
+    def evaluate(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(r(t), ṙ(t))`` for times ``t`` (s, any shape), exactly as the simulator sees
+        them; both arrays have the shape of ``t``."""
+        arr = np.ascontiguousarray(np.asarray(t, dtype=np.float64))
         r, dr = _core.reference_eval(self.to_core(), arr.ravel())
         return np.asarray(r).reshape(arr.shape), np.asarray(dr).reshape(arr.shape)
 
-    def __call__(self, t: Any) -> np.ndarray:
-        """``r(t)`` for an array of times (s)."""
+    def __call__(self, t: ArrayLike) -> FloatArray:
+        """``r(t)`` for times ``t`` (s, any shape), of the shape of ``t``."""
         return self.evaluate(t)[0]
 
-    def rate(self, t: Any) -> np.ndarray:
-        """``ṙ(t)`` for an array of times (s)."""
+    def rate(self, t: ArrayLike) -> FloatArray:
+        """``ṙ(t)`` for times ``t`` (s, any shape), of the shape of ``t``."""
         return self.evaluate(t)[1]
 
 
