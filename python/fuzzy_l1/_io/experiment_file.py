@@ -8,6 +8,7 @@ import dataclasses
 import os
 import tomllib
 from pathlib import Path
+from typing import Any
 
 from .._model.fuzzy_spec import FuzzySpec
 from .._model.pso_settings import PsoSettings
@@ -44,7 +45,9 @@ def parts_from_text(text: str, base: str | os.PathLike[str] = ".", name: str = "
     return _from_doc(doc, name, Path(base))
 
 
-def to_table(scenario: Scenario, fuzzy: FuzzySpec | None, pso: PsoSettings | None) -> dict:
+def to_table(
+    scenario: Scenario, fuzzy: FuzzySpec | None, pso: PsoSettings | None
+) -> dict[str, Any]:
     """The document (nested dicts) of an experiment, before TOML."""
     doc = scenario_to_table(scenario)
     if fuzzy is not None:
@@ -68,7 +71,7 @@ def write_parts(
     return text
 
 
-def _pso_table(p: PsoSettings) -> dict:
+def _pso_table(p: PsoSettings) -> dict[str, Any]:
     d = dataclasses.asdict(p)
     if p.seed is None:
         d["seed"] = "random"  # TOML has no null; a missing seed means 0
@@ -89,7 +92,7 @@ def _pso(t: Table) -> PsoSettings:
     return PsoSettings(**kw)
 
 
-def _from_doc(doc: dict, path: str, base: Path) -> Parts:
+def _from_doc(doc: dict[str, Any], path: str, base: Path) -> Parts:
     try:
         top = Table(doc, "", path)
         scenario = scenario_from_table(top, base, extra_sections=("fuzzy", "pso"))

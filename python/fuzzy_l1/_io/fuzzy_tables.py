@@ -3,7 +3,7 @@ each section of a scenario file."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal, cast
 
 from .._model.fuzzy_gain import FuzzyRule, FuzzyVariable, Term
 from .._model.fuzzy_spec import FuzzySpec, PaperOutput
@@ -35,7 +35,7 @@ SECTION_NOTES = {
 }
 
 
-def _variable_table(v: FuzzyVariable) -> dict:
+def _variable_table(v: FuzzyVariable) -> dict[str, Any]:
     return {
         "name": v.name,
         "universe": list(v.universe),
@@ -43,19 +43,23 @@ def _variable_table(v: FuzzyVariable) -> dict:
     }
 
 
-def fuzzy_to_table(spec: FuzzySpec) -> dict:
+def fuzzy_to_table(spec: FuzzySpec) -> dict[str, Any]:
+    """The ``[fuzzy]`` table (nested plain dicts) of ``spec``; :func:`fuzzy_from_table`
+    reads it back to an equal spec."""
     d: dict[str, Any] = {k: getattr(spec, k) for k in _OPS}
-    if spec.rules and isinstance(spec.rules[0], FuzzyRule):
+    # A checked spec holds either only FuzzyRule objects or only table rows.
+    listed = [r for r in spec.rules if isinstance(r, FuzzyRule)]
+    if listed:
         d["rules"] = [
             {
                 "when": [DONT_CARE if a is None else a for a in r.antecedents],
                 "then": r.consequent,
                 "weight": float(r.weight),
             }
-            for r in spec.rules
+            for r in listed
         ]
     else:
-        d["rules"] = [list(row) for row in spec.rules]
+        d["rules"] = [list(row) for row in spec.rules if isinstance(row, tuple)]
     for k in ("rule_rows", "rule_columns"):
         if getattr(spec, k) is not None:
             d[k] = list(getattr(spec, k))
@@ -80,7 +84,9 @@ def _terms(t: Table) -> tuple[Term, ...]:
         label = sub.string("label") or sub.require("label")
         kind = sub.string("kind") or sub.require("kind")
         try:
-            terms.append(Term(label, kind, tuple(sub.require("params"))))
+            # Term checks the kind against the core's list.
+            kind_ = cast(Literal["triangle", "trapezoid", "gaussian"], kind)
+            terms.append(Term(label, kind_, tuple(sub.require("params"))))
         except FuzzyL1Error as exc:
             raise type(exc)(f"{sub.key(None)}: {exc}", field=sub.key(None)) from None
         except TypeError:
@@ -95,7 +101,7 @@ def _variable(t: Table) -> FuzzyVariable:
     universe = t.get("universe")
     if not isinstance(universe, list) or len(universe) != 2:
         t.error("universe", "expected [lo, hi]")
-    return FuzzyVariable(t.string("name"), tuple(universe), _terms(t))
+    return FuzzyVariable(t.string("name") or t.require("name"), tuple(universe), _terms(t))
 
 
 def _output(t: Table) -> FuzzyVariable | PaperOutput:
@@ -114,7 +120,7 @@ def _output(t: Table) -> FuzzyVariable | PaperOutput:
     return PaperOutput(**kw)
 
 
-def _rules(t: Table) -> tuple:
+def _rules(t: Table) -> tuple[tuple[str, ...], ...] | tuple[FuzzyRule, ...]:
     raw = t.require("rules")
     if not isinstance(raw, list) or not raw:
         t.error("rules", "expected a table of output labels or a list of rules")
@@ -139,6 +145,7 @@ def _rules(t: Table) -> tuple:
 
 
 def fuzzy_from_table(t: Table) -> FuzzySpec:
+    """The :class:`FuzzySpec` of a ``[fuzzy]`` table; errors name the file and the key."""
     t.check(("rules", "rule_rows", "rule_columns", "inputs", "output", *_OPS))
     for k in ("inputs", "output"):
         if not t.has(k):

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, TypeVar
 
 from .._model.reference import REFERENCE_FIELDS, Reference, read_csv_columns
 from .._model.scenario import (
@@ -37,8 +37,12 @@ FORMAT = 1
 
 TOP_KEYS = ("format", "name", "t_end", "dt", "sample_dt", "gamma1", "gamma2")
 SECTIONS = ("plant", "l1", "schedule", "reference", "integrator")
-CHANNEL_FIELDS = {"identity": (), "lag": ("omega_a",), "gain": ("gain",)}
-INTEGRATOR_FIELDS = {
+CHANNEL_FIELDS: dict[Literal["identity", "lag", "gain"], tuple[str, ...]] = {
+    "identity": (),
+    "lag": ("omega_a",),
+    "gain": ("gain",),
+}
+INTEGRATOR_FIELDS: dict[Literal["rk4", "multirate"], tuple[str, ...]] = {
     "rk4": (),
     "multirate": (
         "macro_step",
@@ -56,7 +60,7 @@ SCHEDULE_KEYS = tuple(f.name for f in dataclasses.fields(GainScheduleSettings))
 
 
 # ----------------------------------------------------------------------------- writing
-def _default(f: dataclasses.Field) -> Any:
+def _default(f: dataclasses.Field[Any]) -> Any:
     if f.default is not dataclasses.MISSING:
         return f.default
     if f.default_factory is not dataclasses.MISSING:
@@ -72,7 +76,7 @@ def _plain(v: Any) -> Any:
     return v
 
 
-def _fields(obj: Any, keys: tuple[str, ...], where: str, why: str) -> dict:
+def _fields(obj: Any, keys: tuple[str, ...], where: str, why: str) -> dict[str, Any]:
     """``keys`` of ``obj`` as plain values (``None`` left out); raises if another field
     (besides ``kind``) differs from its default."""
     for f in dataclasses.fields(obj):
@@ -93,7 +97,7 @@ def _fields(obj: Any, keys: tuple[str, ...], where: str, why: str) -> dict:
     return {k: _plain(getattr(obj, k)) for k in keys if getattr(obj, k) is not None}
 
 
-def _reference_table(ref: Reference, where: str = "reference") -> dict:
+def _reference_table(ref: Reference, where: str = "reference") -> dict[str, Any]:
     keys = REFERENCE_FIELDS[ref.kind]
     d = {"kind": ref.kind, **_fields(ref, keys, where, f"by kind {ref.kind!r}")}
     if ref.kind == "sum":
@@ -101,7 +105,7 @@ def _reference_table(ref: Reference, where: str = "reference") -> dict:
     return d
 
 
-def scenario_to_table(sc: Scenario) -> dict:
+def scenario_to_table(sc: Scenario) -> dict[str, Any]:
     """The scenario as nested plain tables, in file order."""
     p = sc.plant
     nl_keys = ("nonlinearity_weights",) if p.nonlinearity == "linear" else ()
@@ -147,7 +151,10 @@ def with_file(exc: FuzzyL1Error, path: str) -> FuzzyL1Error:
     return new
 
 
-def _kind(t: Table, allowed: dict[str, tuple[str, ...]], default: str) -> str:
+_Kind = TypeVar("_Kind", bound=str)
+
+
+def _kind(t: Table, allowed: dict[_Kind, tuple[str, ...]], default: _Kind) -> _Kind:
     kind = t.string("kind", default)
     if kind not in allowed:
         t.error("kind", f"{kind!r} is not one of {', '.join(allowed)}")

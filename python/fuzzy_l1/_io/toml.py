@@ -13,7 +13,7 @@ from __future__ import annotations
 import tomllib
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import tomlkit
 
@@ -30,7 +30,7 @@ def _inline(v: Any) -> str:
         return "{ " + ", ".join(_line(k, x) for k, x in v.items()) + " }"
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_inline(x) for x in v) + "]"
-    return tomlkit.item(v).as_string()
+    return str(tomlkit.item(v).as_string())
 
 
 def _value(v: Any) -> str:
@@ -62,8 +62,10 @@ def _nested(y: Any) -> bool:
     return isinstance(y, dict) or (isinstance(y, list) and any(isinstance(z, dict) for z in y))
 
 
-def _body(lines: list[str], d: dict, prefix: tuple[str, ...], comments: dict[str, str]) -> None:
-    tables = []
+def _body(
+    lines: list[str], d: dict[str, Any], prefix: tuple[str, ...], comments: dict[str, str]
+) -> None:
+    tables: list[tuple[str, Any]] = []
     for k, v in d.items():
         if isinstance(v, dict) or _is_table_array(v):
             tables.append((k, v))
@@ -83,7 +85,7 @@ def _body(lines: list[str], d: dict, prefix: tuple[str, ...], comments: dict[str
             _body(lines, item, path, comments)
 
 
-def dumps(doc: dict, *, header: str = "", comments: dict[str, str] | None = None) -> str:
+def dumps(doc: dict[str, Any], *, header: str = "", comments: dict[str, str] | None = None) -> str:
     """``doc`` as TOML text. ``header`` becomes leading comment lines; ``comments`` maps a
     dotted table name to a comment written above that table."""
     lines = [f"# {c}".rstrip() for c in header.splitlines()] if header else []
@@ -91,7 +93,7 @@ def dumps(doc: dict, *, header: str = "", comments: dict[str, str] | None = None
     return "\n".join(lines).lstrip("\n") + "\n"
 
 
-def read(path: str | Path) -> dict:
+def read(path: str | Path) -> dict[str, Any]:
     """Parses a TOML file; syntax errors become :class:`ScenarioFileError` with the line
     and column."""
     p = str(path)
@@ -117,46 +119,55 @@ class Table:
         self.name, self.file = name, file
         if not isinstance(data, dict):
             self.error(None, f"expected a table, got {_kind_of(data)}")
-        self.data: dict = data
+        self.data: dict[str, Any] = data
 
     def key(self, k: str | None) -> str:
+        """The dotted name of key ``k`` of this table (the table's own name for ``None``)."""
         if k is None:
             return self.name
         return f"{self.name}.{k}" if self.name else k
 
-    def error(self, k: str | None, message: str) -> None:
+    def error(self, k: str | None, message: str) -> NoReturn:
+        """Raises :class:`ScenarioFileError` naming the file and the dotted key ``k``."""
         key = self.key(k)
         where = f"{key}: " if key else ""
         raise ScenarioFileError(f"{self.file}: {where}{message}", field=key or None, path=self.file)
 
     def check(self, allowed: Iterable[str], note: str = "") -> None:
-        allowed = tuple(allowed)
+        """Raises for the first key not in ``allowed`` (``note`` is added to the message)."""
+        names = tuple(allowed)
         for k in self.data:
-            if k not in allowed:
+            if k not in names:
                 hint = f" {note}" if note else ""
-                self.error(k, f"unknown key{hint}; allowed here: {', '.join(allowed)}")
+                self.error(k, f"unknown key{hint}; allowed here: {', '.join(names)}")
 
     def has(self, k: str) -> bool:
+        """Whether the table has key ``k``."""
         return k in self.data
 
     def get(self, k: str, default: Any = None) -> Any:
+        """The raw value of ``k`` (``default`` when absent)."""
         return self.data.get(k, default)
 
     def require(self, k: str) -> Any:
+        """The raw value of ``k``; raises when it is missing."""
         if k not in self.data:
             self.error(k, "missing")
         return self.data[k]
 
     def string(self, k: str, default: str | None = None) -> str | None:
+        """The string value of ``k`` (``default`` when absent); raises for a non-string."""
         v = self.data.get(k, default)
         if v is not None and not isinstance(v, str):
             self.error(k, f"expected a string, got {_kind_of(v)}")
         return v
 
     def sub(self, k: str) -> Table:
+        """The sub-table ``k`` as a :class:`Table`; raises when it is not a table."""
         return Table(self.data[k], self.key(k), self.file)
 
     def subs(self, k: str) -> list[Table]:
+        """The array of tables ``k``, one :class:`Table` each; raises when it is not one."""
         v = self.data[k]
         if not isinstance(v, list):
             self.error(k, f"expected an array of tables, got {_kind_of(v)}")
