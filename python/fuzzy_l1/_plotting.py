@@ -23,14 +23,26 @@ fuzzy inputs are dimensionless.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Protocol, TypeAlias, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ._checks import FloatArray
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.paper import PAPER_OUTPUT_UNIVERSE, PAPER_TERMS, paper_output_mfs
 from .errors import ConfigError, ShapeError
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import MaxNLocator
+
+    from ._model.scenario import Scenario
 
 __all__ = [
     "plot_input_mfs",
@@ -65,10 +77,45 @@ _STYLE = {
     "lines.linewidth": 1.4,
 }
 _FIXED_COLOR = "tab:red"
+
+#: A fuzzy gain as the figures accept it: a :class:`FuzzyGain`, an ``OptimizeResult``
+#: (a mapping with ``"x"``), the 9 paper output-MF parameters, or ``None`` (the paper's).
+GainLike: TypeAlias = "FuzzyGain | Mapping[str, Any] | ArrayLike | None"
+#: Output MFs as :func:`plot_output_mfs` accepts them: a :class:`FuzzyGain`, an
+#: ``OptimizeResult``, 9 paper parameters or an ``(n, 3)`` array of triangles (1/s).
+OutputMfsLike: TypeAlias = "FuzzyGain | Mapping[str, Any] | ArrayLike"
+#: One membership function to draw: ``(label, kind, params)``.
+_TermSpec: TypeAlias = tuple[str, str, Sequence[float]]
+
+
+class _Run(Protocol):
+    """What :func:`plot_response` reads of a run (a :class:`~fuzzy_l1.SimResult`; this
+    layer sits below the result types, so it names only the attributes)."""
+
+    @property
+    def scenario(self) -> Scenario: ...
+    @property
+    def gain(self) -> FuzzyGain | None: ...
+    @property
+    def t(self) -> FloatArray: ...
+    @property
+    def r(self) -> FloatArray: ...
+    @property
+    def diverged(self) -> bool: ...
+    @property
+    def t_diverged(self) -> float | None: ...
+    @property
+    def label(self) -> str: ...
+
+
 _FUZZY_COLORS = ("tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
 
 
-def _pyplot():
+# numpy.ma carries no annotations in numpy 1.x: its one function used here, typed.
+_masked_invalid: Callable[[FloatArray], FloatArray] = np.ma.masked_invalid
+
+
+def _pyplot() -> ModuleType:
     try:
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the environment
@@ -78,12 +125,13 @@ def _pyplot():
     return plt
 
 
-def _figure(plt, figsize: tuple[float, float]):
+def _figure(plt: ModuleType, figsize: tuple[float, float]) -> Figure:
     # Constrained layout keeps labels, colour bars and the outside legend from overlapping.
-    return plt.figure(figsize=figsize, layout="constrained")
+    fig: Figure = plt.figure(figsize=figsize, layout="constrained")
+    return fig
 
 
-def _figure_legend(fig, handles, labels) -> None:
+def _figure_legend(fig: Figure, handles: Sequence[Artist], labels: Sequence[str]) -> None:
     """One legend for the whole figure, below the axes, so it never covers data (below, not
     above: matplotlib's constrained layout would stack an "outside upper" legend on top of
     the suptitle)."""
@@ -92,7 +140,9 @@ def _figure_legend(fig, handles, labels) -> None:
 
 
 # --------------------------------------------------------------------- membership functions
-def _term_curve(kind: str, params: Sequence[float], universe: tuple[float, float]):
+def _term_curve(
+    kind: str, params: Sequence[float], universe: tuple[float, float]
+) -> tuple[FloatArray, FloatArray]:
     """``(x, mu)`` polyline of one membership function (exact for the piecewise-linear kinds,
     vertical edges included, as MATLAB's ``trimf``/``trapmf`` with coincident points)."""
     lo, hi = universe
@@ -113,7 +163,16 @@ def _term_peak(kind: str, params: Sequence[float]) -> float:
     return float(params[1] if kind == "triangle" else params[0])
 
 
-def _draw_terms(ax, terms, universe, *, colors=None, style="-", alpha=1.0, annotate=True):
+def _draw_terms(
+    ax: Axes,
+    terms: Sequence[_TermSpec],
+    universe: tuple[float, float],
+    *,
+    colors: Sequence[str] | None = None,
+    style: str = "-",
+    alpha: float = 1.0,
+    annotate: bool = True,
+) -> list[Line2D]:
     """Draws ``terms`` (``(label, kind, params)`` triples) on ``ax``; returns the lines."""
     lines = []
     for i, (label, kind, params) in enumerate(terms):
@@ -141,7 +200,7 @@ def _draw_terms(ax, terms, universe, *, colors=None, style="-", alpha=1.0, annot
     return lines
 
 
-def _default_gain(gain):
+def _default_gain(gain: GainLike) -> FuzzyGain:
     if gain is None:
         return FuzzyGain.paper()
     if isinstance(gain, FuzzyGain):
@@ -151,7 +210,7 @@ def _default_gain(gain):
     return FuzzyGain.paper(np.asarray(gain, dtype=float))
 
 
-def plot_input_mfs(gain=None):
+def plot_input_mfs(gain: GainLike = None) -> Figure:
     """Input membership functions of a fuzzy gain (default: the paper's, on the normalised
     inputs ``e_n = min(kp|e|, 1)`` and ``ė_n = min(kd|ė|, 1)``), one panel per input.
 
@@ -175,7 +234,7 @@ def plot_input_mfs(gain=None):
     return fig
 
 
-def _as_output_terms(obj):
+def _as_output_terms(obj: OutputMfsLike) -> tuple[list[_TermSpec], tuple[float, float]]:
     """``(label, kind, params)`` terms and the universe of an output-MF description: a
     FuzzyGain, an OptimizeResult, 9 paper parameters or a ``(5, 3)`` triangle array."""
     if isinstance(obj, FuzzyGain):
@@ -196,7 +255,12 @@ def _as_output_terms(obj):
     return terms, (0.0, max(PAPER_OUTPUT_UNIVERSE[1], float(arr.max())))
 
 
-def plot_output_mfs(params_before, params_after=None, *, labels=("hand-picked", "PSO-tuned")):
+def plot_output_mfs(
+    params_before: OutputMfsLike,
+    params_after: OutputMfsLike | None = None,
+    *,
+    labels: Sequence[str] = ("hand-picked", "PSO-tuned"),
+) -> Figure:
     """Output membership functions of the gain ``k`` before and after tuning.
 
     Each of ``params_before`` / ``params_after`` is 9 paper parameters, a ``(5, 3)`` array of
@@ -226,19 +290,19 @@ def plot_output_mfs(params_before, params_after=None, *, labels=("hand-picked", 
                 Line2D([], [], color="k", label=labels[1]),
                 Line2D([], [], color="0.6", ls="--", label=labels[0]),
             ]
-            _figure_legend(fig, handles, [h.get_label() for h in handles])
+            _figure_legend(fig, handles, [str(h.get_label()) for h in handles])
         fig.suptitle("Output membership functions of the gain k")
     return fig
 
 
-def _describe_terms(terms) -> str:
+def _describe_terms(terms: Sequence[_TermSpec]) -> str:
     return ", ".join(
         f"{lab} [" + ", ".join(f"{v:.3g}" for v in params) + "]" for lab, _, params in terms
     )
 
 
 # --------------------------------------------------------------------- control surface
-def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
+def plot_control_surface(gain: GainLike = None, kind: str = "3d", n: int = 61) -> Figure:
     """The fuzzy system's crisp output ``k_f(e_n, ė_n)`` (1/s) on an ``n × n`` grid.
 
     ``kind``: ``"3d"`` (surface), ``"heatmap"`` (colour map with contour lines) or
@@ -251,7 +315,7 @@ def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
     plt = _pyplot()
     g = _default_gain(gain)
     x0, x1, k = g.surface(n)
-    km = np.ma.masked_invalid(k)
+    km = _masked_invalid(k)
     xl = f"{g.inputs[0].name}_n (–)"
     yl = f"{g.inputs[1].name}_n (–)".replace("de_n", "ė_n")
     kinds = ("3d", "heatmap") if kind == "both" else (kind,)
@@ -282,7 +346,9 @@ def plot_control_surface(gain=None, kind: str = "3d", n: int = 61):
 
 
 # --------------------------------------------------------------------- PSO convergence
-def plot_convergence(opt_result, *, worst: bool = False):
+def plot_convergence(
+    opt_result: Mapping[str, Any] | Sequence[Mapping[str, Any]] | None, *, worst: bool = False
+) -> Figure:
     """Best and mean cost per generation of a PSO run, log scale.
 
     ``opt_result``: an ``OptimizeResult`` (its ``history``) or a list of history dicts with
@@ -310,8 +376,14 @@ def plot_convergence(opt_result, *, worst: bool = False):
             w = np.array([h["worst"] for h in hist], dtype=float)
             lines.append(ax.plot(gen, w, ":", color="0.5", label="population worst")[0])
         ax.set_yscale("log")
-        ax.xaxis.get_major_locator().set_params(integer=True)
-        span = [v for ln in lines for v in ln.get_ydata() if np.isfinite(v) and v > 0]
+        # A linear axis's default locator is an AutoLocator, i.e. a MaxNLocator.
+        cast("MaxNLocator", ax.xaxis.get_major_locator()).set_params(integer=True)
+        span = [
+            float(v)
+            for ln in lines
+            for v in np.asarray(ln.get_ydata(), dtype=np.float64)
+            if np.isfinite(v) and v > 0
+        ]
         if span and max(span) < 10 * min(span):
             # Under a decade the default labels read "4 x 10^1"; plain numbers are clearer.
             from matplotlib.ticker import FuncFormatter
@@ -331,12 +403,12 @@ def plot_convergence(opt_result, *, worst: bool = False):
         settings = opt_result.get("settings", {}) if isinstance(opt_result, dict) else {}
         size = f"{settings['n_particles']} particles, " if "n_particles" in settings else ""
         ax.set_title(f"PSO convergence ({size}{len(hist)} generations)")
-        _figure_legend(fig, lines, [ln.get_label() for ln in lines])
+        _figure_legend(fig, lines, [str(ln.get_label()) for ln in lines])
     return fig
 
 
 # --------------------------------------------------------------------- time responses
-def _limits(arrays: list[np.ndarray]) -> tuple[float, float] | None:
+def _limits(arrays: list[FloatArray]) -> tuple[float, float] | None:
     vals = [a[np.isfinite(a)] for a in arrays if a.size]
     vals = [v for v in vals if v.size]
     if not vals:
@@ -348,7 +420,7 @@ def _limits(arrays: list[np.ndarray]) -> tuple[float, float] | None:
 
 
 def plot_response(
-    results,
+    results: _Run | Iterable[_Run],
     panels: Sequence[str] = ("y", "u", "k", "e"),
     *,
     estimates: bool = False,
@@ -358,7 +430,7 @@ def plot_response(
     labels: Sequence[str] | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
-) -> Any:
+) -> Figure:
     """Time responses of one or several :class:`~fuzzy_l1.SimResult` overlaid.
 
     ``panels``: keys of :data:`PANELS` stacked top to bottom (the ``"y"`` panel also draws
@@ -373,7 +445,7 @@ def plot_response(
     """
     plt = _pyplot()
     # Duck-typed (this layer sits below the result types): one run has a ``scenario``.
-    runs = [results] if hasattr(results, "scenario") else list(results)
+    runs = [cast(_Run, results)] if hasattr(results, "scenario") else list(results)
     if not runs:
         raise ConfigError("results: nothing to plot", field="results")
     keys = list(panels) + ([k for k in _ESTIMATES if k not in panels] if estimates else [])
