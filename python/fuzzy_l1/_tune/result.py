@@ -29,7 +29,7 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,12 +39,15 @@ from .._model.fuzzy_gain import FuzzyGain
 from .._plotting import plot_convergence
 from ..errors import ConfigError
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 __all__ = ["OptimizeResult"]
 
 _ARRAY_KEYS = ("x", "population", "population_costs", "output_mfs")
 
 
-class OptimizeResult(dict):
+class OptimizeResult(dict[str, Any]):
     """Outcome of an optimisation: a ``dict`` whose keys are also attributes.
 
     In paper mode (no ``objective``), ``gain`` is rebuilt from ``x`` on first access after
@@ -72,7 +75,7 @@ class OptimizeResult(dict):
         return sorted(set(super().__dir__()) | set(self.keys()))
 
     # ------------------------------------------------------------------ views
-    def plot(self, **kwargs: Any) -> Any:
+    def plot(self, **kwargs: Any) -> Figure:
         """PSO convergence figure; see :func:`fuzzy_l1.plotting.plot_convergence`."""
         return plot_convergence(self, **kwargs)
 
@@ -84,7 +87,7 @@ class OptimizeResult(dict):
             raise ConfigError(f"history has no column {key!r}; have {sorted(hist[0])}", "key")
         return np.array([h[key] for h in hist], dtype=np.float64)
 
-    def _rebuild_gain(self) -> Any:
+    def _rebuild_gain(self) -> FuzzyGain:
         return FuzzyGain.paper(np.asarray(self["x"], dtype=np.float64))
 
     # ------------------------------------------------------------------ JSON
