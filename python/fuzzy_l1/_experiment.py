@@ -14,18 +14,24 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Iterable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ._checks import FloatArray
 from ._io.experiment_file import parts_from_text, read_parts, to_table, write_parts
+from ._model.fuzzy_gain import FuzzyGain
 from ._model.fuzzy_spec import FuzzySpec
 from ._model.paper import PAPER_BOUNDS
 from ._model.pso_settings import PsoSettings
 from ._model.scenario import Scenario
 from ._native import _core
 from ._tune.optimize import optimize
+from ._tune.result import OptimizeResult
 from .errors import ConfigError
 
 __all__ = ["PsoSettings", "Experiment", "load_experiment"]
@@ -39,17 +45,19 @@ class SpecCost:
     each row builds its :class:`FuzzyGain` and runs the core on a thread (the core
     releases the interpreter lock, so threads run in parallel). Picklable."""
 
-    def __init__(self, scenario: Scenario, spec: FuzzySpec, workers: int | None = None):
+    def __init__(self, scenario: Scenario, spec: FuzzySpec, workers: int | None = None) -> None:
         self.scenario, self.spec, self.workers = scenario, spec, workers
 
-    def _one(self, row: np.ndarray) -> float:
+    def _one(self, row: FloatArray) -> float:
         try:
             gain = self.spec.gain(row)
         except ConfigError:
             return BUILD_FAILURE_COST
         return float(_core.cost(self.scenario.model, gain.system))
 
-    def __call__(self, rows: np.ndarray) -> np.ndarray:
+    def __call__(self, rows: ArrayLike) -> FloatArray:
+        """Costs ``(N,)`` of the parameter rows ``rows`` ``(N, 9)``; a row whose fuzzy
+        system cannot be built costs :data:`BUILD_FAILURE_COST`."""
         workers = self.workers or os.cpu_count() or 1
         with ThreadPoolExecutor(max_workers=workers) as pool:
             return np.fromiter(pool.map(self._one, np.asarray(rows)), dtype=float)
@@ -73,11 +81,12 @@ class Experiment:
             raise ConfigError("pso: expected PsoSettings", field="pso")
 
     @property
-    def gain(self):
+    def gain(self) -> FuzzyGain | None:
         """The compiled fuzzy gain of ``[fuzzy]``, or ``None`` (fixed gain)."""
         return None if self.fuzzy is None else self.fuzzy.gain()
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Scenario | FuzzyGain | PsoSettings | None]:
+        """``scenario, gain, pso = experiment``."""
         return iter((self.scenario, self.gain, self.pso))
 
     # ------------------------------------------------------------------------------ I/O
@@ -87,11 +96,14 @@ class Experiment:
         return cls(*read_parts(path))
 
     @classmethod
-    def from_toml_text(cls, text: str, *, base: str | os.PathLike[str] = ".", name="<text>"):
-        """Reads an experiment from TOML text (``base`` resolves relative CSV paths)."""
+    def from_toml_text(
+        cls, text: str, *, base: str | os.PathLike[str] = ".", name: str = "<text>"
+    ) -> Experiment:
+        """Reads an experiment from TOML text (``base`` resolves relative CSV paths;
+        ``name`` stands for the file in error messages)."""
         return cls(*parts_from_text(text, base, name))
 
-    def to_table(self) -> dict:
+    def to_table(self) -> dict[str, Any]:
         """The document (nested dicts) written by :meth:`to_toml`."""
         return to_table(self.scenario, self.fuzzy, self.pso)
 
@@ -101,13 +113,13 @@ class Experiment:
         return write_parts(self.scenario, self.fuzzy, self.pso, path)
 
     # ------------------------------------------------------------------------ actions
-    def with_params(self, params) -> Experiment:
-        """The experiment with the tuned output-MF parameters ``params`` in ``[fuzzy]``
-        (the paper's controller if there was none)."""
+    def with_params(self, params: Iterable[float]) -> Experiment:
+        """The experiment with the 9 tuned output-MF parameters ``params`` (1/s) in
+        ``[fuzzy]`` (the paper's controller if there was none)."""
         spec = self.fuzzy if self.fuzzy is not None else FuzzySpec.paper()
         return dataclasses.replace(self, fuzzy=spec.with_params(params))
 
-    def optimize(self, **overrides):
+    def optimize(self, **overrides: Any) -> OptimizeResult:
         """Tunes the 9 output-MF parameters with :func:`fuzzy_l1.optimize`, using
         ``[pso]`` (defaults where absent) with ``overrides`` on top. The paper's
         controller within ``PAPER_BOUNDS`` runs on the parallel core batch; any other
