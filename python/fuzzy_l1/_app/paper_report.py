@@ -15,10 +15,16 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
+
+from .._checks import FloatArray
+
+if TYPE_CHECKING:
+    from .._simulation import SimResult
 
 __all__ = [
     "GAINS",
@@ -73,10 +79,13 @@ CSV_COLUMNS = (
     "no_rule_count",
 )
 _INT_COLUMNS = ("case", "clamp_count", "no_rule_count")
+
+#: One table row: the keys of :data:`CSV_COLUMNS`.
+Row: TypeAlias = dict[str, Any]
 _STR_COLUMNS = ("scenario", "gain", "label")
 
 
-def _error_stats(e: np.ndarray, dt: float) -> tuple[float | None, ...]:
+def _error_stats(e: FloatArray, dt: float) -> tuple[float | None, ...]:
     """``(ISE, IAE, RMS, max|e|)`` of sampled errors; ``None`` for an empty window (a run
     that diverged before it), which the CSV writes as an empty cell."""
     if e.size == 0:
@@ -89,15 +98,15 @@ def _error_stats(e: np.ndarray, dt: float) -> tuple[float | None, ...]:
     )
 
 
-def metrics_row(scenario: str, case: int, gain: str, res, t_after: float) -> dict[str, Any]:
-    """One table row for the run ``res`` (a SimResult); error metrics from its arrays.
+def metrics_row(scenario: str, case: int, gain: str, res: SimResult, t_after: float) -> Row:
+    """One table row for the run ``res``; error metrics from its arrays, ``t_after`` in s.
 
     For a diverged run every number covers the samples before divergence (finite), the
     ``*_after`` ones are ``None`` when it diverged before ``t_after``, and ``J`` is the
     divergence penalty; ``t_diverged`` is ``None`` for a run that did not diverge.
     """
     dt = float(res.scenario.sample_dt)
-    e = np.asarray(res.e, dtype=float)
+    e = np.asarray(res.e, dtype=np.float64)
     whole = _error_stats(e, dt)
     after = _error_stats(e[np.asarray(res.t) >= t_after - 1e-9], dt)
     m = res.metrics
@@ -130,7 +139,7 @@ def metrics_row(scenario: str, case: int, gain: str, res, t_after: float) -> dic
 
 
 # --------------------------------------------------------------------- claims
-def _row(rows, scenario: str, gain: str) -> dict[str, Any] | None:
+def _row(rows: Sequence[Row], scenario: str, gain: str) -> Row | None:
     for r in rows:
         if r["scenario"] == scenario and r["gain"] == gain:
             return r
@@ -151,7 +160,7 @@ def _verdict(claim: str, criterion: str, holds: bool, numbers: str) -> dict[str,
     }
 
 
-def _claim_a(rows) -> dict[str, Any]:
+def _claim_a(rows: Sequence[Row]) -> dict[str, Any]:
     """(a) tuning lowers J on the tuning scenario itself."""
     tu, hp, fx = (_row(rows, "tuning", g) for g in ("fuzzy-tuned", "fuzzy-hand-picked", "fixed"))
     if tu and hp and fx:
@@ -166,9 +175,11 @@ def _claim_a(rows) -> dict[str, Any]:
     return _verdict("PSO tuning of the output MFs lowers the objective J", crit, holds, num)
 
 
-def _claims_b_c(rows) -> tuple[dict[str, Any], dict[str, Any]]:
+def _claims_b_c(rows: Sequence[Row]) -> tuple[dict[str, Any], dict[str, Any]]:
     """(b) and (c): cases 1 and 2, tuned fuzzy against fixed."""
-    b_ok, b_num, c_ok, c_num = True, [], True, []
+    b_ok, c_ok = True, True
+    b_num: list[str] = []
+    c_num: list[str] = []
     t_after = None
     for case in ("case1", "case2"):
         fz, fx = _row(rows, case, "fuzzy-tuned"), _row(rows, case, "fixed")
@@ -211,7 +222,7 @@ def _claims_b_c(rows) -> tuple[dict[str, Any], dict[str, Any]]:
     return b, c
 
 
-def _claim_d(rows) -> dict[str, Any]:
+def _claim_d(rows: Sequence[Row]) -> dict[str, Any]:
     """(d) case 3: fixed gain diverges, fuzzy stays bounded over the whole horizon."""
     fz, fx = _row(rows, "case3", "fuzzy-tuned"), _row(rows, "case3", "fixed")
     if fz and fx:
@@ -232,7 +243,7 @@ def _claim_d(rows) -> dict[str, Any]:
     )
 
 
-def evaluate_claims(rows) -> dict[str, dict[str, Any]]:
+def evaluate_claims(rows: Sequence[Row]) -> dict[str, dict[str, Any]]:
     """Verdicts on the paper's four claims, computed from table rows only.
 
     Returns ``{"a": {...}, "b": ..., "c": ..., "d": ...}``, each with ``claim`` (the
@@ -255,7 +266,7 @@ def _cell(v: Any) -> str:
     return str(v)
 
 
-def write_csv(rows, path: str | Path) -> None:
+def write_csv(rows: Sequence[Row], path: str | Path) -> None:
     """Writes ``rows`` with the header :data:`CSV_COLUMNS` (``t_diverged`` empty when the run
     did not diverge; booleans as ``true``/``false``)."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
@@ -265,12 +276,12 @@ def write_csv(rows, path: str | Path) -> None:
             w.writerow([_cell(r[c]) for c in CSV_COLUMNS])
 
 
-def read_csv(path: str | Path) -> list[dict[str, Any]]:
+def read_csv(path: str | Path) -> list[Row]:
     """Reads a file written by :func:`write_csv` back into typed rows."""
-    rows = []
+    rows: list[Row] = []
     with open(path, newline="", encoding="utf-8") as fh:
         for raw in csv.DictReader(fh):
-            row: dict[str, Any] = {}
+            row: Row = {}
             for key, text in raw.items():
                 if key in _STR_COLUMNS:
                     row[key] = text
@@ -304,11 +315,11 @@ _MD_COLUMNS = (
 )
 
 
-def markdown_table(rows) -> str:
+def markdown_table(rows: Sequence[Row]) -> str:
     """The table as GitHub Markdown (4 significant digits; "ta" is the row's ``t_after``;
     a diverged run's ``t_diverged`` is appended to its ``diverged`` cell)."""
 
-    def cell(r, key):
+    def cell(r: Row, key: str) -> str:
         v = r[key]
         if key == "diverged":
             return f"yes, t = {r['t_diverged']:.3g} s" if v else "no"
