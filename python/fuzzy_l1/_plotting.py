@@ -77,6 +77,7 @@ _STYLE = {
     "lines.linewidth": 1.4,
 }
 _FIXED_COLOR = "tab:red"
+_FUZZY_COLORS = ("tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
 
 #: A fuzzy gain as the figures accept it: a :class:`FuzzyGain`, an ``OptimizeResult``
 #: (a mapping with ``"x"``), the 9 paper output-MF parameters, or ``None`` (the paper's).
@@ -106,9 +107,6 @@ class _Run(Protocol):
     def t_diverged(self) -> float | None: ...
     @property
     def label(self) -> str: ...
-
-
-_FUZZY_COLORS = ("tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
 
 
 # numpy.ma carries no annotations in numpy 1.x: its one function used here, typed.
