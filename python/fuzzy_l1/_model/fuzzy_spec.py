@@ -219,8 +219,8 @@ class FuzzySpec:
         return replace(self, output=replace(out, params=tuple(float(v) for v in params)))
 
     def gain(self, params: ArrayLike | None = None) -> FuzzyGain:
-        """The compiled :class:`FuzzyGain` (with the 9 output parameters ``params``, shape
-        (9,), if given; tunable specs only)."""
+        """The compiled :class:`FuzzyGain`; for a tunable spec with the 9 output parameters
+        ``params`` (shape (9,), 1/s) when given (explicit output terms ignore them)."""
         out = self.output
         output: FuzzyVariable
         if isinstance(out, PaperOutput):
