@@ -15,6 +15,7 @@ from ._core import __version__
 from ._experiment import Experiment, load_experiment
 from ._model.fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
 from ._model.fuzzy_spec import FuzzySpec, PaperOutput
+from ._model.paper import PAPER_ORDER, PAPER_RULE_TABLE
 from ._model.pso_settings import PsoSettings
 from ._model.scenario import (
     GainScheduleSettings,
@@ -69,6 +70,8 @@ __all__ = [
     "OutOfRangeError",
     "PaperOutput",
     "PAPER_BOUNDS",
+    "PAPER_ORDER",
+    "PAPER_RULE_TABLE",
     "PAPER_PARAM_NAMES",
     "PAPER_REFERENCE_PARAMS",
     "ParticleSwarm",
