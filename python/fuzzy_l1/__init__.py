@@ -20,6 +20,7 @@ from .errors import (
     NonFiniteError,
     OutOfRangeError,
     ScenarioFileError,
+    FuzzyFileError,
     ShapeError,
 )
 from .experiment import Experiment, PsoSettings, load_experiment
@@ -76,6 +77,7 @@ __all__ = [
     "Reference",
     "Scenario",
     "ScenarioFileError",
+    "FuzzyFileError",
     "ShapeError",
     "SimResult",
     "Term",

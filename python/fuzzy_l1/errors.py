@@ -17,6 +17,7 @@ __all__ = [
     "DesignError",
     "CheckpointError",
     "ScenarioFileError",
+    "FuzzyFileError",
 ]
 
 
@@ -68,3 +69,26 @@ class ScenarioFileError(ConfigError):
     def __init__(self, message: str, field: str | None = None, path: str | None = None):
         super().__init__(message, field)
         self.path = path
+
+
+class FuzzyFileError(ScenarioFileError):
+    """A fuzzy-system file (MATLAB/Octave ``.fis``, fuzzylite ``.fll``) cannot be read or
+    written: syntax, an unsupported construct (Sugeno type, unknown membership function
+    or method), a wrong parameter count, a rule naming a missing term, a non-finite
+    number, a duplicate section, a truncated or oversized file, bytes that are not UTF-8.
+
+    ``path`` is the file, ``line`` the 1-based line number (``None`` when the error is
+    about the whole file) and ``field`` the key (``"Input1.MF2"``, ``"Rules[3]"``).
+    The message starts with ``path:line:``.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        field: str | None = None,
+        path: str | None = None,
+        line: int | None = None,
+    ):
+        where = f"{path}:{line}: " if line is not None else f"{path}: "
+        super().__init__(where + message, field, path)
+        self.line = line

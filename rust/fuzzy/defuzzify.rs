@@ -39,11 +39,16 @@ impl AggregatedSet<'_> {
                 let v = self.implication.apply(level, mf.eval(y));
                 acc = match self.aggregation {
                     Aggregation::Max => acc.max(v),
-                    Aggregation::BoundedSum => acc + v,
+                    Aggregation::BoundedSum | Aggregation::Sum => acc + v,
+                    Aggregation::ProbOr => acc + v - acc * v,
                 };
             }
         }
-        acc.min(1.0)
+        // Only the bounded sum caps; max and probor stay in [0, 1] by themselves.
+        match self.aggregation {
+            Aggregation::Sum => acc,
+            _ => acc.min(1.0),
+        }
     }
 }
 
@@ -95,7 +100,8 @@ pub(crate) fn defuzzify(
     scratch: &mut Scratch,
 ) -> Option<f64> {
     scratch.active.clear();
-    let mut exact = true;
+    // Probor of two lines is a parabola: not piecewise linear.
+    let mut exact = set.aggregation != Aggregation::ProbOr;
     for (k, (&level, mf)) in set.levels.iter().zip(set.terms).enumerate() {
         if level > 0.0 {
             scratch.active.push(k);
@@ -135,6 +141,14 @@ pub(crate) fn defuzzify(
                 mean_of_maximum(|f| for_each_exact_piece(set, scratch, f))?
             } else {
                 mean_of_maximum(|f| for_each_sampled_piece(set, resolution, f))?
+            }
+        }
+        Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+            let largest = method == Defuzzifier::LargestOfMaximum;
+            if exact {
+                extreme_of_maximum(largest, |f| for_each_exact_piece(set, scratch, f))?
+            } else {
+                extreme_of_maximum(largest, |f| for_each_sampled_piece(set, resolution, f))?
             }
         }
     };
@@ -253,6 +267,26 @@ fn mean_of_maximum(mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
     }
 }
 
+/// The smallest (or, with `largest`, the largest) point where the set reaches its
+/// height, to the same relative tolerance as [`mean_of_maximum`].
+fn extreme_of_maximum(largest: bool, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
+    let mut height = 0.0f64;
+    walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
+    if height <= 0.0 {
+        return None;
+    }
+    let top = height - 1e-9 * height;
+    let mut found: Option<f64> = None;
+    walk(&mut |p: Piece| {
+        for (x, v) in [(p.x0, p.v0), (p.x1, p.v1)] {
+            if v >= top && (largest || found.is_none()) {
+                found = Some(x);
+            }
+        }
+    });
+    found
+}
+
 /// Calls `f` with the linear pieces of the aggregated set, left to right. Gaps where the
 /// set is zero produce no pieces. Needs `scratch.active` filled with the active terms.
 fn for_each_exact_piece(set: &AggregatedSet, scratch: &mut Scratch, mut f: impl FnMut(Piece)) {
@@ -305,7 +339,9 @@ fn for_each_exact_piece(set: &AggregatedSet, scratch: &mut Scratch, mut f: impl 
         }
         match set.aggregation {
             Aggregation::Max => upper_envelope(a, b, m, lines, &mut f),
-            Aggregation::BoundedSum => bounded_sum(a, b, m, lines, &mut f),
+            Aggregation::BoundedSum => bounded_sum(a, b, m, lines, true, &mut f),
+            // Unreachable for ProbOr (not piecewise linear, sampled instead).
+            Aggregation::Sum | Aggregation::ProbOr => bounded_sum(a, b, m, lines, false, &mut f),
         }
     }
 }
@@ -356,12 +392,14 @@ fn upper_envelope(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnM
     }
 }
 
-/// Pieces of `min(1, Σ_i (v_i + s_i (x - m)))` on `[a, b]`.
-fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnMut(Piece)) {
+/// Pieces of `min(1, Σ_i (v_i + s_i (x - m)))` on `[a, b]`, or of the plain sum when
+/// `cap` is false.
+fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], cap: bool, f: &mut impl FnMut(Piece)) {
     let (v, s) = lines
         .iter()
         .fold((0.0, 0.0), |(v, s), &(vi, si)| (v + vi, s + si));
-    let val = |x: f64| (v + s * (x - m)).clamp(0.0, 1.0);
+    let top = if cap { 1.0 } else { f64::INFINITY };
+    let val = |x: f64| (v + s * (x - m)).clamp(0.0, top);
     let mut emit = |x0: f64, x1: f64| {
         f(Piece {
             x0,
@@ -370,7 +408,7 @@ fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnMut(
             v1: val(x1),
         })
     };
-    if s != 0.0 {
+    if cap && s != 0.0 {
         let xc = m + (1.0 - v) / s;
         if xc > a && xc < b {
             emit(a, xc);

@@ -1,6 +1,7 @@
 //! The fuzzy system: validated once, then evaluated many times without allocating.
 
 use super::defuzzify::{defuzzify, weighted_average, AggregatedSet, Scratch};
+use super::logic::{validate_logic, Connective, OrOp, RuleLogic};
 use super::mf::{MembershipFn, Variable};
 use super::rules::{validate_rules, Rule};
 use super::{Aggregation, AndOp, Defuzzifier, Implication};
@@ -14,6 +15,9 @@ pub const DEFAULT_RESOLUTION: usize = 1001;
 const DONT_CARE: usize = usize::MAX;
 
 /// A validated Mamdani fuzzy inference system with any number of inputs and one output.
+///
+/// A system with several outputs is one `FuzzySystem` per output over the same inputs
+/// and rules: Mamdani outputs do not interact.
 ///
 /// Cheap to share between threads (`Send + Sync`); each thread evaluates with its own
 /// [`Workspace`].
@@ -35,6 +39,13 @@ pub struct FuzzySystem {
     consequents: Vec<usize>,
     weights: Vec<f64>,
     out_terms: Vec<MembershipFn>,
+    or_op: OrOp,
+    /// Per rule; empty while every rule is a plain AND (the original fast path).
+    logic: Vec<RuleLogic>,
+    /// `n_rules * n_inputs` negation flags, row per rule; empty when `logic` is.
+    negated: Vec<bool>,
+    /// The consequent term of each rule, for per-rule aggregation.
+    rule_terms: Vec<MembershipFn>,
 }
 
 /// Buffers for one evaluation at a time, made by [`FuzzySystem::workspace`].
@@ -46,6 +57,8 @@ pub struct Workspace {
     memberships: Vec<f64>,
     levels: Vec<f64>,
     sums: Vec<f64>,
+    /// Firing strength per rule (filled for per-rule aggregation only).
+    strengths: Vec<f64>,
     scratch: Scratch,
 }
 
@@ -109,6 +122,13 @@ impl FuzzySystem {
             consequents: rules.iter().map(|r| r.consequent).collect(),
             weights: rules.iter().map(|r| r.weight).collect(),
             out_terms: output.terms().iter().map(|(_, mf)| *mf).collect(),
+            rule_terms: rules
+                .iter()
+                .map(|r| output.terms()[r.consequent].1)
+                .collect(),
+            or_op: OrOp::Max,
+            logic: Vec::new(),
+            negated: Vec::new(),
             inputs,
             output,
             rules,
@@ -123,14 +143,65 @@ impl FuzzySystem {
         })
     }
 
+    /// The same system with OR rules and negated terms: `or_op` joins the antecedents
+    /// of the rules whose `logic[k].connective` is OR; `logic` has one entry per rule.
+    /// Errors name `fuzzy.logic` or `fuzzy.rules[k].negated`.
+    pub fn with_logic(mut self, or_op: OrOp, logic: Vec<RuleLogic>) -> Result<Self> {
+        let n_in = self.inputs.len();
+        validate_logic(&logic, self.rules.len(), n_in)?;
+        self.or_op = or_op;
+        let plain = logic
+            .iter()
+            .all(|l| l.connective == Connective::And && !l.negated.contains(&true));
+        if plain {
+            self.logic.clear();
+            self.negated.clear();
+            return Ok(self);
+        }
+        self.negated = logic
+            .iter()
+            .flat_map(|l| {
+                let row = if l.negated.is_empty() {
+                    vec![false; n_in]
+                } else {
+                    l.negated.clone()
+                };
+                row.into_iter()
+            })
+            .collect();
+        self.logic = logic;
+        Ok(self)
+    }
+
+    /// OR operator (used by OR rules only).
+    pub fn or_op(&self) -> OrOp {
+        self.or_op
+    }
+
+    /// Per-rule connective and negations: one `RuleLogic` per rule (all plain AND
+    /// unless set with [`FuzzySystem::with_logic`]).
+    pub fn logic(&self) -> Vec<RuleLogic> {
+        if self.logic.is_empty() {
+            vec![RuleLogic::default(); self.rules.len()]
+        } else {
+            self.logic.clone()
+        }
+    }
+
     /// Fresh buffers sized for this system.
     pub fn workspace(&self) -> Workspace {
         let n_out = self.out_terms.len();
+        let n_sets = if self.aggregation.per_rule() {
+            self.rules.len()
+        } else {
+            n_out
+        };
         Workspace {
             memberships: vec![0.0; self.n_memberships],
             levels: vec![0.0; n_out],
             sums: vec![0.0; n_out],
-            scratch: Scratch::for_terms(n_out),
+            strengths: vec![0.0; self.rules.len()],
+            scratch: Scratch::for_terms(n_sets),
         }
     }
 
@@ -158,7 +229,7 @@ impl FuzzySystem {
         let y = match self.defuzzifier {
             Defuzzifier::WeightedAverage => weighted_average(&self.out_terms, &ws.sums, universe),
             method => {
-                let set = self.aggregated_set(&ws.levels);
+                let set = self.aggregated_set(&ws.levels, &ws.strengths);
                 defuzzify(&set, method, self.resolution, &mut ws.scratch)
                     // Rules fired but the implied sets have (numerically) no area, e.g.
                     // a zero-width term: answer the limit of the centroid as the sets
@@ -172,10 +243,10 @@ impl FuzzySystem {
     /// The aggregated output set `mu(y)` of the last evaluation made with `ws`
     /// (0 outside the output universe), evaluated pointwise; for plots and checks.
     pub fn output_membership(&self, ws: &Workspace, y: f64) -> f64 {
-        if ws.levels.len() != self.out_terms.len() {
+        if ws.levels.len() != self.out_terms.len() || ws.strengths.len() != self.rules.len() {
             return 0.0;
         }
-        self.aggregated_set(&ws.levels).membership(y)
+        self.aggregated_set(&ws.levels, &ws.strengths).membership(y)
     }
 
     /// Input variables, in the order `evaluate` expects their values.
@@ -218,9 +289,16 @@ impl FuzzySystem {
         self.resolution
     }
 
-    fn aggregated_set<'a>(&'a self, levels: &'a [f64]) -> AggregatedSet<'a> {
+    fn aggregated_set<'a>(&'a self, levels: &'a [f64], strengths: &'a [f64]) -> AggregatedSet<'a> {
+        // Per-rule aggregation keeps one implied set per rule; otherwise rules sharing a
+        // consequent merge into one level per term (the same set, fewer pieces).
+        let (terms, levels) = if self.aggregation.per_rule() {
+            (&self.rule_terms[..], strengths)
+        } else {
+            (&self.out_terms[..], levels)
+        };
         AggregatedSet {
-            terms: &self.out_terms,
+            terms,
             levels,
             universe: self.output.universe(),
             implication: self.implication,
@@ -232,7 +310,10 @@ impl FuzzySystem {
     /// allocates, once) is kinder than a panic or a silently wrong answer.
     fn fit(&self, ws: &mut Workspace) {
         let n_out = self.out_terms.len();
-        if ws.memberships.len() != self.n_memberships || ws.levels.len() != n_out {
+        if ws.memberships.len() != self.n_memberships
+            || ws.levels.len() != n_out
+            || ws.strengths.len() != self.rules.len()
+        {
             *ws = self.workspace();
         }
     }
@@ -252,25 +333,34 @@ impl FuzzySystem {
         let memb = &ws.memberships;
         let n_in = self.inputs.len();
         let mut total = 0.0;
-        for ((ante, &k), &weight) in self
+        for (r, ((ante, &k), &weight)) in self
             .antecedents
             .chunks_exact(n_in)
             .zip(&self.consequents)
             .zip(&self.weights)
+            .enumerate()
         {
-            let mut degree = 1.0f64;
-            for &idx in ante {
-                if idx != DONT_CARE {
-                    degree = self.and.apply(degree, memb[idx]);
+            let degree = if self.logic.is_empty() {
+                let mut degree = 1.0f64;
+                for &idx in ante {
+                    if idx != DONT_CARE {
+                        degree = self.and.apply(degree, memb[idx]);
+                    }
                 }
-            }
+                degree
+            } else {
+                self.general_degree(r, ante, memb)
+            };
             let strength = weight * degree;
+            ws.strengths[r] = strength.max(0.0);
             if strength > 0.0 {
                 total += strength;
                 ws.sums[k] += strength;
                 ws.levels[k] = match self.aggregation {
                     Aggregation::Max => ws.levels[k].max(strength),
                     Aggregation::BoundedSum => ws.levels[k] + strength,
+                    Aggregation::Sum => ws.levels[k] + strength,
+                    Aggregation::ProbOr => ws.levels[k] + strength - ws.levels[k] * strength,
                 };
             }
         }
@@ -278,6 +368,28 @@ impl FuzzySystem {
             ws.levels.iter_mut().for_each(|l| *l = l.min(1.0));
         }
         total
+    }
+}
+
+impl FuzzySystem {
+    /// Degree of rule `r` with its connective and negations; "don't care" inputs are
+    /// skipped (the identity of either operator).
+    fn general_degree(&self, r: usize, ante: &[usize], memb: &[f64]) -> f64 {
+        let n_in = self.inputs.len();
+        let neg = &self.negated[r * n_in..(r + 1) * n_in];
+        let or = self.logic[r].connective == Connective::Or;
+        let mut degree = if or { 0.0f64 } else { 1.0 };
+        for (&idx, &not) in ante.iter().zip(neg) {
+            if idx != DONT_CARE {
+                let mu = if not { 1.0 - memb[idx] } else { memb[idx] };
+                degree = if or {
+                    self.or_op.apply(degree, mu)
+                } else {
+                    self.and.apply(degree, mu)
+                };
+            }
+        }
+        degree
     }
 }
 

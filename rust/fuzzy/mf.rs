@@ -1,5 +1,6 @@
 //! Membership functions and the linguistic variables built from them.
 
+use super::shapes::Shape;
 use crate::error::{check_all_finite, CoreError, Result};
 
 /// The membership function of one fuzzy term, over a real universe.
@@ -20,6 +21,8 @@ pub enum MembershipFn {
     Trapezoid { a: f64, b: f64, c: f64, d: f64 },
     /// `exp(-(x - mean)^2 / (2 sigma^2))`; needs `sigma > 0`.
     Gaussian { mean: f64, sigma: f64 },
+    /// One of the other MATLAB / fuzzylite shapes ([`Shape`]).
+    Other(Shape),
 }
 
 impl MembershipFn {
@@ -84,6 +87,7 @@ impl MembershipFn {
                     });
                 }
             }
+            MembershipFn::Other(shape) => shape.validate(field)?,
         }
         Ok(())
     }
@@ -123,13 +127,24 @@ impl MembershipFn {
                     (-0.5 * z * z).exp()
                 }
             }
+            MembershipFn::Other(shape) => {
+                if x.is_nan() {
+                    0.0
+                } else {
+                    shape.eval(x)
+                }
+            }
         }
     }
 
     /// Whether the function is piecewise linear (triangle or trapezoid), which is what
     /// makes exact defuzzification possible.
     pub fn is_piecewise_linear(&self) -> bool {
-        !matches!(self, MembershipFn::Gaussian { .. })
+        match self {
+            MembershipFn::Gaussian { .. } => false,
+            MembershipFn::Other(shape) => matches!(shape, Shape::Constant { .. }),
+            _ => true,
+        }
     }
 
     /// The breakpoints of a piecewise-linear function in ascending order, as
@@ -140,7 +155,8 @@ impl MembershipFn {
         match *self {
             MembershipFn::Triangle { l, c, h } => Some(([l, c, h, h], 3)),
             MembershipFn::Trapezoid { a, b, c, d } => Some(([a, b, c, d], 4)),
-            MembershipFn::Gaussian { .. } => None,
+            MembershipFn::Other(Shape::Constant { .. }) => Some(([0.0; 4], 0)),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => None,
         }
     }
 
@@ -151,6 +167,7 @@ impl MembershipFn {
             MembershipFn::Triangle { c, .. } => c,
             MembershipFn::Trapezoid { b, c, .. } => 0.5 * (b + c),
             MembershipFn::Gaussian { mean, .. } => mean,
+            MembershipFn::Other(shape) => shape.peak(),
         }
     }
 
@@ -160,7 +177,9 @@ impl MembershipFn {
         match *self {
             MembershipFn::Triangle { l, h, .. } => (l, h),
             MembershipFn::Trapezoid { a, d, .. } => (a, d),
-            MembershipFn::Gaussian { .. } => (f64::NEG_INFINITY, f64::INFINITY),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            }
         }
     }
 
@@ -197,7 +216,7 @@ impl MembershipFn {
                     (1.0, 0.0)
                 }
             }
-            MembershipFn::Gaussian { .. } => (self.eval(x), 0.0),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => (self.eval(x), 0.0),
         }
     }
 
@@ -208,7 +227,7 @@ impl MembershipFn {
         let (rise, fall) = match *self {
             MembershipFn::Triangle { l, c, h } => ((l, c), (c, h)),
             MembershipFn::Trapezoid { a, b, c, d } => ((a, b), (c, d)),
-            MembershipFn::Gaussian { .. } => return ([0.0; 2], 0),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => return ([0.0; 2], 0),
         };
         let mut out = [0.0; 2];
         let mut n = 0;

@@ -22,17 +22,21 @@
 
 mod defuzzify;
 pub mod engine;
+pub mod logic;
 pub mod mf;
 pub mod paper;
 pub mod rules;
+pub mod shapes;
 
 pub use engine::{FuzzySystem, Workspace, DEFAULT_RESOLUTION};
+pub use logic::{Connective, OrOp, RuleLogic};
 pub use mf::{MembershipFn, Variable};
 pub use paper::{
     paper_output_mfs, paper_params_from_slice, paper_system, paper_system_with_outputs,
     PAPER_BOUNDS, PAPER_PARAM_NAMES, PAPER_REFERENCE_PARAMS,
 };
 pub use rules::{rules_from_labelled_table, rules_from_table, Rule};
+pub use shapes::Shape;
 
 use crate::error::{CoreError, Result};
 
@@ -112,19 +116,37 @@ pub enum Aggregation {
     Max,
     /// `min(1, sum)`.
     BoundedSum,
+    /// The plain sum of the implied sets of every rule (MATLAB's and Octave's `sum`,
+    /// fuzzylite's `UnboundedSum`); may exceed 1.
+    Sum,
+    /// Probabilistic OR `a + b - a b` of the implied sets of every rule (MATLAB's
+    /// `probor`, fuzzylite's `AlgebraicSum`).
+    ProbOr,
 }
 
 impl Aggregation {
-    /// Parses `"max"` or `"bounded_sum"` (also `"sum"`, `"bsum"`); errors name `field`.
+    /// Parses `"max"`, `"bounded_sum"` (also `"sum"`, `"bsum"`, kept for existing
+    /// configurations), `"unbounded_sum"` or `"probor"`; errors name `field`.
     pub fn from_name(field: &str, name: &str) -> Result<Self> {
         match name.to_ascii_lowercase().as_str() {
             "max" => Ok(Aggregation::Max),
             "bounded_sum" | "boundedsum" | "bsum" | "sum" => Ok(Aggregation::BoundedSum),
+            "unbounded_sum" | "unboundedsum" => Ok(Aggregation::Sum),
+            "probor" | "algebraic_sum" | "algebraicsum" => Ok(Aggregation::ProbOr),
             _ => Err(CoreError::invalid(
                 field,
-                format!("unknown aggregation '{name}', expected 'max' or 'bounded_sum'"),
+                format!(
+                    "unknown aggregation '{name}', expected 'max', 'bounded_sum', \
+                     'unbounded_sum' or 'probor'"
+                ),
             )),
         }
+    }
+
+    /// Whether the implied set of every rule is kept apart (needed when the operator
+    /// is not idempotent, so rules sharing a consequent must not be merged first).
+    pub(crate) fn per_rule(self) -> bool {
+        matches!(self, Aggregation::Sum | Aggregation::ProbOr)
     }
 }
 
@@ -149,6 +171,10 @@ pub enum Defuzzifier {
     /// centre of the consequent's maximum (clamped to the universe). Ignores the
     /// implication and aggregation operators.
     WeightedAverage,
+    /// The smallest `y` where `mu` attains its maximum.
+    SmallestOfMaximum,
+    /// The largest `y` where `mu` attains its maximum.
+    LargestOfMaximum,
 }
 
 impl Defuzzifier {
@@ -160,11 +186,13 @@ impl Defuzzifier {
             "bisector" => Ok(Defuzzifier::Bisector),
             "mom" | "mean_of_maximum" | "meanofmaximum" => Ok(Defuzzifier::MeanOfMaximum),
             "weighted_average" | "weightedaverage" | "wtaver" => Ok(Defuzzifier::WeightedAverage),
+            "som" | "smallest_of_maximum" => Ok(Defuzzifier::SmallestOfMaximum),
+            "lom" | "largest_of_maximum" => Ok(Defuzzifier::LargestOfMaximum),
             _ => Err(CoreError::invalid(
                 field,
                 format!(
-                    "unknown defuzzifier '{name}', expected 'centroid', 'bisector', 'mom' or \
-                     'weighted_average'"
+                    "unknown defuzzifier '{name}', expected 'centroid', 'bisector', 'mom', \
+                     'som', 'lom' or 'weighted_average'"
                 ),
             )),
         }
@@ -211,7 +239,7 @@ mod tests {
             Defuzzifier::WeightedAverage
         );
         assert_eq!(
-            Defuzzifier::from_name("f", "lom").unwrap_err().field(),
+            Defuzzifier::from_name("f", "median").unwrap_err().field(),
             Some("f")
         );
         assert_eq!(Defuzzifier::default(), Defuzzifier::Centroid);

@@ -6,9 +6,9 @@ use pyo3::types::PyDict;
 
 use crate::error::{CoreError, Result};
 use crate::fuzzy::{
-    paper_params_from_slice, paper_system, FuzzySystem, MembershipFn, Rule, Variable,
+    paper_params_from_slice, paper_system, FuzzySystem, MembershipFn, Rule, Shape, Variable,
 };
-use crate::fuzzy::{Aggregation, AndOp, Defuzzifier, Implication};
+use crate::fuzzy::{Aggregation, AndOp, Connective, Defuzzifier, Implication, OrOp, RuleLogic};
 
 use super::errors::IntoPyResult;
 
@@ -43,10 +43,16 @@ fn membership(field: &str, kind: &str, p: &[f64]) -> Result<MembershipFn> {
             want(2)?;
             MembershipFn::gaussian(field, p[0], p[1])
         }
-        _ => Err(CoreError::invalid(
-            field,
-            format!("unknown membership kind {kind:?}, allowed: triangle, trapezoid, gaussian"),
-        )),
+        _ => match Shape::from_name(field, kind, p) {
+            Some(shape) => shape.map(MembershipFn::Other),
+            None => Err(CoreError::invalid(
+                field,
+                format!(
+                    "unknown membership kind {kind:?}, allowed: triangle, trapezoid, gaussian, \
+                     gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, constant"
+                ),
+            )),
+        },
     }
 }
 
@@ -97,7 +103,8 @@ impl PyFuzzySystem {
     /// Builds a system from plain data (see `fuzzy_l1.FuzzyGain` for the friendly form).
     #[new]
     #[pyo3(signature = (inputs, output, rules, and_op="min", implication="min",
-                        aggregation="max", defuzzifier="centroid", resolution=1001))]
+                        aggregation="max", defuzzifier="centroid", resolution=1001,
+                        or_op="max", logic=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         inputs: Vec<Bound<'_, PyAny>>,
@@ -108,6 +115,8 @@ impl PyFuzzySystem {
         aggregation: &str,
         defuzzifier: &str,
         resolution: usize,
+        or_op: &str,
+        logic: Option<Vec<(String, Vec<bool>)>>,
     ) -> PyResult<Self> {
         let build = || -> Result<FuzzySystem> {
             let ins = inputs
@@ -124,7 +133,8 @@ impl PyFuzzySystem {
                     weight,
                 })
                 .collect();
-            FuzzySystem::new(
+            let or_op = OrOp::from_name("fuzzy.or_op", or_op)?;
+            let system = FuzzySystem::new(
                 ins,
                 out,
                 rules,
@@ -133,7 +143,23 @@ impl PyFuzzySystem {
                 Aggregation::from_name("fuzzy.aggregation", aggregation)?,
                 Defuzzifier::from_name("fuzzy.defuzzifier", defuzzifier)?,
                 resolution,
-            )
+            )?;
+            let Some(logic) = logic else {
+                let n_rules = system.rules().len();
+                return system.with_logic(or_op, vec![RuleLogic::default(); n_rules]);
+            };
+            let logic = logic
+                .into_iter()
+                .enumerate()
+                .map(|(k, (conn, negated))| {
+                    let field = format!("fuzzy.rules[{k}].connective");
+                    Ok(RuleLogic {
+                        connective: Connective::from_name(&field, &conn)?,
+                        negated,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            system.with_logic(or_op, logic)
         };
         build()
             .into_py_result()
