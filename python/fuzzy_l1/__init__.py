@@ -16,11 +16,11 @@ from .errors import (
     CheckpointError,
     ConfigError,
     DesignError,
+    FuzzyFileError,
     FuzzyL1Error,
     NonFiniteError,
     OutOfRangeError,
     ScenarioFileError,
-    FuzzyFileError,
     ShapeError,
 )
 from .experiment import Experiment, PsoSettings, load_experiment

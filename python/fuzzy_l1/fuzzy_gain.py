@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
@@ -14,7 +13,21 @@ from .errors import ConfigError, ShapeError
 
 __all__ = ["Term", "FuzzyVariable", "FuzzyRule", "FuzzyGain", "PAPER_RULE_TABLE"]
 
-_PARAMS = {"triangle": 3, "trapezoid": 4, "gaussian": 2}
+_PARAMS = {
+    "triangle": 3,
+    "trapezoid": 4,
+    "gaussian": 2,
+    # The other MATLAB shapes, by their MATLAB names and parameter order.
+    "gauss2mf": 4,
+    "gbellmf": 3,
+    "sigmf": 2,
+    "dsigmf": 4,
+    "psigmf": 4,
+    "smf": 2,
+    "zmf": 2,
+    "pimf": 4,
+    "constant": 1,
+}
 
 #: The paper's rule table (Table 1): ``PAPER_RULE_TABLE[i][j]`` is the output term for
 #: ``Δe`` = ``PAPER_ORDER[i]`` and ``e`` = ``PAPER_ORDER[j]``.
@@ -40,17 +53,18 @@ PAPER_INPUT_TERMS = (
 @dataclass(frozen=True)
 class Term:
     """A linguistic term: ``kind`` in triangle ``(l, c, h)``, trapezoid ``(a, b, c, d)``,
-    gaussian ``(mean, sigma)``."""
+    gaussian ``(mean, sigma)``, or one of MATLAB's ``gauss2mf``, ``gbellmf``, ``sigmf``,
+    ``dsigmf``, ``psigmf``, ``smf``, ``zmf``, ``pimf``, ``constant`` with MATLAB's
+    parameters (see docs/INTEROP.md)."""
 
     label: str
-    kind: Literal["triangle", "trapezoid", "gaussian"]
+    kind: str
     params: tuple
 
     def __post_init__(self) -> None:
         if self.kind not in _PARAMS:
             raise ConfigError(
-                f"term {self.label!r}: kind {self.kind!r} is not one of triangle, "
-                "trapezoid, gaussian",
+                f"term {self.label!r}: kind {self.kind!r} is not one of {', '.join(_PARAMS)}",
                 field=f"fuzzy.{self.label}",
             )
         params = tuple(float(v) for v in np.ravel(np.asarray(self.params, dtype=float)))
@@ -102,11 +116,15 @@ class FuzzyVariable:
 @dataclass(frozen=True)
 class FuzzyRule:
     """``IF inputs[i] IS antecedents[i] AND … THEN output IS consequent`` (weight in
-    [0, 1]); an antecedent ``None`` means "don't care"."""
+    [0, 1]); an antecedent ``None`` means "don't care". ``connective`` "or" joins the
+    antecedents with the OR operator instead; ``negated[i]`` true reads input ``i``'s
+    term as ``NOT term`` (empty: none negated)."""
 
     antecedents: tuple
     consequent: str
     weight: float = 1.0
+    connective: str = "and"
+    negated: tuple = ()
 
 
 class FuzzyGain:
@@ -115,9 +133,13 @@ class FuzzyGain:
     ``rules`` is a list of :class:`FuzzyRule`, or for two inputs a table of output labels
     whose rows range over the terms of ``inputs[1]`` and columns over ``inputs[0]``, in
     the order of their ``terms`` (the paper prints its table this way: rows Δe, columns e).
-    Operators: ``and_op`` min | product, ``implication`` min | product, ``aggregation``
-    max | bounded_sum (alias sum), ``defuzzifier`` centroid | bisector | mom |
-    weighted_average. ``resolution``: sample points used only for Gaussian output terms.
+    Operators: ``and_op`` min | product, ``or_op`` max | probor, ``implication``
+    min | product, ``aggregation`` max | bounded_sum (alias sum) | unbounded_sum | probor,
+    ``defuzzifier`` centroid | bisector | mom | som | lom | weighted_average.
+    ``resolution``: sample points used only for output sets that are not piecewise linear.
+
+    ``to_fis`` / ``from_fis`` and ``to_fll`` / ``from_fll`` write and read the system as a
+    MATLAB/Octave or fuzzylite file (docs/INTEROP.md).
     """
 
     def __init__(
@@ -131,6 +153,7 @@ class FuzzyGain:
         aggregation: str = "max",
         defuzzifier: str = "centroid",
         resolution: int = 1001,
+        or_op: str = "max",
     ) -> None:
         self.inputs = tuple(inputs)
         self.output = output
@@ -141,6 +164,7 @@ class FuzzyGain:
             "aggregation": aggregation,
             "defuzzifier": defuzzifier,
             "resolution": int(resolution),
+            "or_op": or_op,
         }
         self.params: np.ndarray | None = None
         core_rules = [
@@ -154,8 +178,13 @@ class FuzzyGain:
             )
             for r, rule in enumerate(self.rules)
         ]
+        logic = [(r.connective, [bool(n) for n in r.negated]) for r in self.rules]
         self.system = _core.FuzzySystem(
-            [v.to_core() for v in self.inputs], self.output.to_core(), core_rules, **self.operators
+            [v.to_core() for v in self.inputs],
+            self.output.to_core(),
+            core_rules,
+            logic=logic,
+            **self.operators,
         )
 
     def _normalise_rules(self, rules) -> tuple[FuzzyRule, ...]:
@@ -226,6 +255,7 @@ class FuzzyGain:
             "aggregation": "max",
             "defuzzifier": "centroid",
             "resolution": 1001,
+            "or_op": "max",
         }
         # The core's own paper system: it also accepts the box corner VL_l = VL_c = 8,
         # where VL is a zero-width triangle that the general constructor rejects.
@@ -233,6 +263,56 @@ class FuzzyGain:
         gain.params = arr.copy()
         gain.params.setflags(write=False)
         return gain
+
+    def description(self) -> dict:
+        """The neutral description the file codecs read and write (layout in
+        ``fuzzy_l1._interop._describe``)."""
+        from ._interop.convert import gain_description
+
+        return gain_description(self)
+
+    @classmethod
+    def from_description(cls, desc: dict, output: str | None = None) -> FuzzyGain:
+        """The schedule of output ``output`` (a name; optional when there is one) of a
+        description. Rules that do not act on that output are left out: Mamdani outputs
+        do not interact, so the gain is the same as the full system's."""
+        from ._interop.convert import gain_from_description
+
+        return gain_from_description(cls, desc, output, (Term, FuzzyVariable, FuzzyRule))
+
+    def to_fis(self, path, overwrite: bool = False) -> None:
+        """Writes a MATLAB/Octave ``.fis`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        from ._interop import write_fis
+
+        write_fis(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fis(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fis`` file; ``output`` names the output to schedule with."""
+        from ._interop import read_fis
+
+        return cls._from_file(read_fis(path), path, output)
+
+    def to_fll(self, path, overwrite: bool = False) -> None:
+        """Writes a fuzzylite ``.fll`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        from ._interop import write_fll
+
+        write_fll(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fll(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fll`` file; ``output`` names the output to schedule with."""
+        from ._interop import read_fll
+
+        return cls._from_file(read_fll(path), path, output)
+
+    @classmethod
+    def _from_file(cls, desc: dict, path, output: str | None) -> FuzzyGain:
+        from ._interop.convert import compile_from_file
+
+        return compile_from_file(cls, desc, path, output, (Term, FuzzyVariable, FuzzyRule))
 
     def evaluate(self, *inputs: float) -> float | None:
         """Crisp gain for one point of normalised inputs, or None when no rule fires."""

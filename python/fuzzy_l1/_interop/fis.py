@@ -1,0 +1,401 @@
+"""MATLAB / GNU Octave ``.fis`` files (Mamdani only), to and from a description.
+
+The format: a ``[System]`` section, one ``[Input<i>]`` per input and ``[Output<i>]`` per
+output (``Name``, ``Range``, ``NumMFs``, ``MF<j>='label':'type',[params]``), and a
+``[Rules]`` section with one line per rule,
+``a_1 … a_n, c_1 … c_m (weight) : connection`` where ``a_i`` is a 1-based term index of
+input ``i`` (0: don't care, negative: NOT), ``c_j`` of output ``j`` (0: no effect on it)
+and ``connection`` 1 for AND, 2 for OR. Lines starting with ``%`` or ``#`` are comments.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ..errors import FuzzyFileError
+from ._describe import (
+    MAX_RULES,
+    MAX_TERMS,
+    MAX_VARIABLES,
+    PARAM_COUNT,
+    check_description,
+    finite,
+    fmt,
+    read_text,
+    scaling_notes,
+    validate_variable,
+    write_text,
+)
+
+_AND = {"min": "min", "prod": "product"}
+_OR = {"max": "max", "probor": "probor", "algebraic_sum": "probor"}
+_IMP = {"min": "min", "prod": "product"}
+_AGG = {"max": "max", "sum": "unbounded_sum", "probor": "probor", "algebraic_sum": "probor"}
+_DEFUZZ = {k: k for k in ("centroid", "bisector", "mom", "som", "lom")}
+_SYSTEM_KEYS = (
+    "Name",
+    "Type",
+    "Version",
+    "NumInputs",
+    "NumOutputs",
+    "NumRules",
+    "AndMethod",
+    "OrMethod",
+    "ImpMethod",
+    "AggMethod",
+    "DefuzzMethod",
+)
+_MF_LINE = re.compile(r"^MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*\[([^\]]*)\]\s*$")
+_RULE_LINE = re.compile(r"^([^,]*),([^(]*)\(([^)]*)\)\s*:\s*(\S+)\s*$")
+_SECTION = re.compile(r"^\[(System|Input(\d+)|Output(\d+)|Rules)\]\s*$")
+
+
+class _Ctx:
+    """File name for error messages."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
+        return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
+
+
+def read_fis(path) -> dict:
+    """Reads a Mamdani ``.fis`` file into a description; every construct it cannot
+    represent exactly raises :class:`~fuzzy_l1.errors.FuzzyFileError`."""
+    text, name = read_text(path)
+    return loads_fis(text, name)
+
+
+def loads_fis(text: str, name: str = "<string>") -> dict:
+    """Like :func:`read_fis`, from text; ``name`` is used in error messages."""
+    ctx = _Ctx(name)
+    sections = _split_sections(text, ctx)
+    if "System" not in sections:
+        raise ctx.err(None, "System", "missing [System] section")
+    sysd, sys_line = _keys(sections["System"], ctx, "System", _SYSTEM_KEYS)
+    for key in _SYSTEM_KEYS:
+        if key not in sysd:
+            raise ctx.err(sys_line, f"System.{key}", "missing")
+    kind = _quoted(sysd["Type"], ctx, "System.Type").lower()
+    if kind != "mamdani":
+        raise ctx.err(sysd["Type"][1], "System.Type", f"{kind!r} is not supported (Mamdani only)")
+    counts = {}
+    for key, top in (("NumInputs", MAX_VARIABLES), ("NumOutputs", MAX_VARIABLES)):
+        counts[key] = _count(sysd[key], ctx, f"System.{key}", 1, top)
+    n_rules = _count(sysd["NumRules"], ctx, "System.NumRules", 0, MAX_RULES)
+    desc = {
+        "name": _quoted(sysd["Name"], ctx, "System.Name"),
+        "and_op": _method(sysd, "AndMethod", _AND, ctx),
+        "or_op": _method(sysd, "OrMethod", _OR, ctx),
+        "implication": _method(sysd, "ImpMethod", _IMP, ctx),
+        "aggregation": _method(sysd, "AggMethod", _AGG, ctx),
+        "defuzzifier": _method(sysd, "DefuzzMethod", _DEFUZZ, ctx),
+        "resolution": 1001,
+        "notes": [],
+    }
+    for group, prefix, n in (
+        ("inputs", "Input", counts["NumInputs"]),
+        ("outputs", "Output", counts["NumOutputs"]),
+    ):
+        desc[group] = [_variable(sections, f"{prefix}{i + 1}", ctx) for i in range(n)]
+        extra = sorted(k for k in sections if k.startswith(prefix) and k[len(prefix) :].isdigit())
+        if len(extra) != n:
+            raise ctx.err(None, f"System.Num{prefix}s", f"{n} declared, {len(extra)} sections")
+    if "Rules" not in sections:
+        raise ctx.err(None, "Rules", "missing [Rules] section")
+    desc["rules"] = _rules(sections["Rules"], desc, n_rules, ctx)
+    return desc
+
+
+def _split_sections(text: str, ctx: _Ctx) -> dict:
+    sections: dict = {}
+    current = None
+    for no, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line[0] in "%#":
+            continue
+        if line.startswith("["):
+            m = _SECTION.match(line)
+            if m is None:
+                raise ctx.err(no, line, "unknown section")
+            current = m.group(1)
+            if current in sections:
+                raise ctx.err(no, current, "duplicate section")
+            if len(sections) > 2 * MAX_VARIABLES + 2:
+                raise ctx.err(no, current, "too many sections")
+            sections[current] = [(no, line)]
+            continue
+        if current is None:
+            raise ctx.err(no, line[:40], "text before the first section")
+        sections[current].append((no, line))
+    return sections
+
+
+def _keys(lines, ctx: _Ctx, section: str, allowed) -> tuple[dict, int]:
+    out: dict = {}
+    for no, line in lines[1:]:
+        if "=" not in line:
+            raise ctx.err(no, section, f"expected key=value, got {line[:40]!r}")
+        key, value = (s.strip() for s in line.split("=", 1))
+        if key not in allowed and not (key.startswith("MF") and "MF" in allowed):
+            raise ctx.err(no, f"{section}.{key}", "unknown key")
+        if key in out:
+            raise ctx.err(no, f"{section}.{key}", "duplicate key")
+        out[key] = (value, no)
+    return out, lines[0][0]
+
+
+def _quoted(item, ctx: _Ctx, key: str) -> str:
+    value, no = item
+    if len(value) < 2 or value[0] != "'" or value[-1] != "'" or "'" in value[1:-1]:
+        raise ctx.err(no, key, f"expected a quoted string, got {value[:40]!r}")
+    return value[1:-1]
+
+
+def _count(item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
+    value, no = item
+    if not re.fullmatch(r"\d+", value):
+        raise ctx.err(no, key, f"expected a whole number, got {value[:40]!r}")
+    n = int(value)
+    if not lo <= n <= hi:
+        raise ctx.err(no, key, f"{n} outside the allowed [{lo}, {hi}]")
+    return n
+
+
+def _method(sysd: dict, key: str, table: dict, ctx: _Ctx) -> str:
+    name = _quoted(sysd[key], ctx, f"System.{key}")
+    if name not in table:
+        raise ctx.err(
+            sysd[key][1],
+            f"System.{key}",
+            f"{name!r} is not supported (allowed: {', '.join(table)})",
+        )
+    return table[name]
+
+
+def _variable(sections: dict, sec: str, ctx: _Ctx) -> dict:
+    if sec not in sections:
+        raise ctx.err(None, sec, "missing section")
+    d, head = _keys(sections[sec], ctx, sec, ("Name", "Range", "NumMFs", "MF"))
+    for key in ("Name", "Range", "NumMFs"):
+        if key not in d:
+            raise ctx.err(head, f"{sec}.{key}", "missing")
+    rng, rno = d["Range"]
+    m = re.fullmatch(r"\[([^\]]*)\]", rng)
+    parts = m.group(1).replace(",", " ").split() if m else []
+    if len(parts) != 2:
+        raise ctx.err(rno, f"{sec}.Range", f"expected [lo hi], got {rng[:40]!r}")
+    where = {"path": ctx.name, "line": rno}
+    lo, hi = (finite(p, where, f"{sec}.Range") for p in parts)
+    if not lo < hi:
+        raise ctx.err(rno, f"{sec}.Range", f"[{lo}, {hi}] must have lo < hi")
+    n_mfs = _count(d["NumMFs"], ctx, f"{sec}.NumMFs", 1, MAX_TERMS)
+    terms = []
+    labels = set()
+    for j in range(1, n_mfs + 1):
+        key = f"MF{j}"
+        if key not in d:
+            raise ctx.err(head, f"{sec}.{key}", f"missing ({n_mfs} declared)")
+        terms.append(_mf(d[key], ctx, f"{sec}.{key}"))
+        if terms[-1][0] in labels:
+            raise ctx.err(d[key][1], f"{sec}.{key}", f"duplicate label {terms[-1][0]!r}")
+        labels.add(terms[-1][0])
+    extra = [
+        k for k in d if k.startswith("MF") and k not in {f"MF{j}" for j in range(1, n_mfs + 1)}
+    ]
+    if extra:
+        raise ctx.err(d[extra[0]][1], f"{sec}.{extra[0]}", f"beyond NumMFs={n_mfs}")
+    var = {"name": _quoted(d["Name"], ctx, f"{sec}.Name"), "universe": [lo, hi], "terms": terms}
+    lines = {t[0]: d[f"MF{j + 1}"][1] for j, t in enumerate(terms)}
+    validate_variable(var, ctx.name, rno, lines, sec)
+    return var
+
+
+def _mf(item, ctx: _Ctx, key: str) -> tuple:
+    value, no = item
+    m = _MF_LINE.match(f"MF0={value}")
+    if m is None:
+        raise ctx.err(no, key, f"expected 'label':'type',[params], got {value[:40]!r}")
+    label, mtype, raw = m.group(2), m.group(3), m.group(4)
+    if not label:
+        raise ctx.err(no, key, "empty label")
+    where = {"path": ctx.name, "line": no}
+    params = [finite(p, where, key) for p in raw.replace(",", " ").split()]
+    kind = {"trimf": "triangle", "trapmf": "trapezoid", "gaussmf": "gaussian"}.get(mtype, mtype)
+    if kind not in PARAM_COUNT:
+        raise ctx.err(no, key, f"membership function {mtype!r} is not supported")
+    if len(params) != PARAM_COUNT[kind]:
+        raise ctx.err(no, key, f"{mtype} needs {PARAM_COUNT[kind]} parameters, got {len(params)}")
+    if kind == "gaussian":
+        params = [params[1], params[0]]
+    return (label, kind, params)
+
+
+def _rules(lines, desc: dict, n_rules: int, ctx: _Ctx) -> list:
+    body = lines[1:]
+    if len(body) != n_rules:
+        no = body[-1][0] if body else lines[0][0]
+        raise ctx.err(no, "Rules", f"{len(body)} rule lines, NumRules={n_rules}")
+    rules = []
+    for r, (no, line) in enumerate(body):
+        key = f"Rules[{r + 1}]"
+        m = _RULE_LINE.match(line)
+        if m is None:
+            raise ctx.err(no, key, f"expected 'a… , c… (w) : conn', got {line[:60]!r}")
+        where = {"path": ctx.name, "line": no}
+        ante = _indices(m.group(1), desc["inputs"], ctx, no, f"{key}.antecedent")
+        cons = _indices(m.group(2), desc["outputs"], ctx, no, f"{key}.consequent")
+        if any(n for _, n in cons):
+            raise ctx.err(no, f"{key}.consequent", "negated consequents are not supported")
+        weight = finite(m.group(3).strip(), where, f"{key}.weight")
+        if not 0.0 <= weight <= 1.0:
+            raise ctx.err(no, f"{key}.weight", f"{weight} outside [0, 1]")
+        conn = m.group(4)
+        if conn not in ("1", "2"):
+            raise ctx.err(no, f"{key}.connection", f"{conn!r} must be 1 (AND) or 2 (OR)")
+        rules.append(
+            {
+                "antecedents": [t for t, _ in ante],
+                "negated": [n for _, n in ante],
+                "consequents": [t for t, _ in cons],
+                "weight": weight,
+                "connective": "and" if conn == "1" else "or",
+            }
+        )
+    return rules
+
+
+def _indices(text: str, variables: list, ctx: _Ctx, no: int, key: str) -> list:
+    parts = text.split()
+    if len(parts) != len(variables):
+        raise ctx.err(no, key, f"{len(parts)} entries for {len(variables)} variables")
+    out = []
+    for i, (p, var) in enumerate(zip(parts, variables, strict=True)):
+        if not re.fullmatch(r"-?\d+", p):
+            raise ctx.err(
+                no, f"{key}[{i + 1}]", f"{p!r} is not a whole term index (hedges are not supported)"
+            )
+        k = int(p)
+        if abs(k) > len(var["terms"]):
+            raise ctx.err(
+                no,
+                f"{key}[{i + 1}]",
+                f"term {abs(k)} of {var['name']!r}, which has {len(var['terms'])}",
+            )
+        out.append((None if k == 0 else abs(k) - 1, k < 0))
+    return out
+
+
+def dumps_fis(desc: dict) -> str:
+    """The ``.fis`` text of a description (numbers written to round-trip exactly)."""
+    check_description(desc)
+    inv = {
+        "and_op": {"min": "min", "product": "prod"},
+        "or_op": {"max": "max", "probor": "probor"},
+        "implication": {"min": "min", "product": "prod"},
+        "aggregation": {"max": "max", "unbounded_sum": "sum", "probor": "probor"},
+        "defuzzifier": _DEFUZZ,
+    }
+    methods = {}
+    for key, table in inv.items():
+        if desc[key] not in table:
+            raise FuzzyFileError(
+                f"{key} {desc[key]!r} has no .fis equivalent (allowed: {', '.join(table)})",
+                field=key,
+                path="<export>",
+            )
+        methods[key] = table[desc[key]]
+    notes = [*scaling_notes(), *desc.get("notes", [])]
+    out = [f"% {n}" for n in notes]
+    body = [
+        "[System]",
+        f"Name='{_name(desc['name'])}'",
+        "Type='mamdani'",
+        "Version=2.0",
+        f"NumInputs={len(desc['inputs'])}",
+        f"NumOutputs={len(desc['outputs'])}",
+        f"NumRules={len(desc['rules'])}",
+        f"AndMethod='{methods['and_op']}'",
+        f"OrMethod='{methods['or_op']}'",
+        f"ImpMethod='{methods['implication']}'",
+        f"AggMethod='{methods['aggregation']}'",
+        f"DefuzzMethod='{methods['defuzzifier']}'",
+    ]
+    for group, prefix in (("inputs", "Input"), ("outputs", "Output")):
+        for i, var in enumerate(desc[group], start=1):
+            body += ["", *_dump_variable(var, f"{prefix}{i}", out)]
+    body += ["", "[Rules]"]
+    for rule in desc["rules"]:
+        ante = [
+            "0" if t is None else str(-(t + 1) if n else t + 1)
+            for t, n in zip(
+                rule["antecedents"],
+                rule["negated"] or [False] * len(rule["antecedents"]),
+                strict=True,
+            )
+        ]
+        cons = ["0" if t is None else str(t + 1) for t in rule["consequents"]]
+        conn = 1 if rule["connective"] == "and" else 2
+        body.append(f"{' '.join(ante)}, {' '.join(cons)} ({fmt(rule['weight'])}) : {conn}")
+    return "\n".join([*out, *body]) + "\n"
+
+
+def _name(name: str) -> str:
+    if not name or re.search(r"['\s\x00-\x1f]", name):
+        raise FuzzyFileError(
+            f"name {name!r} cannot be written to a .fis file (no quotes or blanks)",
+            field="name",
+            path="<export>",
+        )
+    return name
+
+
+def _dump_variable(var: dict, sec: str, notes: list) -> list:
+    lo, hi = var["universe"]
+    lines = [
+        f"[{sec}]",
+        f"Name='{_name(var['name'])}'",
+        f"Range=[{fmt(lo)} {fmt(hi)}]",
+        f"NumMFs={len(var['terms'])}",
+    ]
+    for j, (label, kind, params) in enumerate(var["terms"], start=1):
+        mtype, p = _fis_mf(kind, list(params), lo, hi)
+        if p != list(params) and kind in ("triangle", "trapezoid"):
+            notes.append(
+                f"% {sec}.MF{j} {label!r}: a vertical side at the end of the range, written "
+                f"as {mtype} [{' '.join(fmt(v) for v in p)}], equal to "
+                f"[{' '.join(fmt(v) for v in params)}] on the range (Octave needs strict order)"
+            )
+        lines.append(f"MF{j}='{_name(label)}':'{mtype}',[{' '.join(fmt(v) for v in p)}]")
+    return lines
+
+
+def _fis_mf(kind: str, p: list, lo: float, hi: float) -> tuple[str, list]:
+    """MATLAB name and parameters; a shoulder at the end of the range gets its outer
+    foot moved outside the range, which changes nothing on the range."""
+    if kind == "gaussian":
+        return "gaussmf", [p[1], p[0]]
+    if kind == "triangle":
+        left, c, h = p
+        if left == c == lo and h > c:
+            left = c - (h - c)
+        if h == c == hi and c > left:
+            h = c + (c - left)
+        return "trimf", [left, c, h]
+    if kind == "trapezoid":
+        a, b, c, d = p
+        if a == b == lo and d > b:
+            a = b - (d - b)
+        if d == c == hi and c > a:
+            d = c + (c - a)
+        return "trapmf", [a, b, c, d]
+    return kind, p
+
+
+def write_fis(desc: dict, path, overwrite: bool = False) -> None:
+    """Writes :func:`dumps_fis` to ``path``; an existing file only with ``overwrite``."""
+    write_text(path, dumps_fis(desc), overwrite)
+
+
+__all__ = ["read_fis", "loads_fis", "dumps_fis", "write_fis"]
