@@ -47,6 +47,7 @@ _SYSTEM_KEYS = (
 )
 _MF_LINE = re.compile(r"^MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*\[([^\]]*)\]\s*$")
 _RULE_LINE = re.compile(r"^([^,]*),([^(]*)\(([^)]*)\)\s*:\s*(\S+)\s*$")
+_RESOLUTION_TAG = "% fuzzy_l1.resolution="
 _SECTION = re.compile(r"^\[(System|Input(\d+)|Output(\d+)|Rules)\]\s*$")
 
 
@@ -91,7 +92,7 @@ def loads_fis(text: str, name: str = "<string>") -> dict:
         "implication": _method(sysd, "ImpMethod", _IMP, ctx),
         "aggregation": _method(sysd, "AggMethod", _AGG, ctx),
         "defuzzifier": _method(sysd, "DefuzzMethod", _DEFUZZ, ctx),
-        "resolution": 1001,
+        "resolution": _resolution(text, ctx),
         "notes": [],
     }
     for group, prefix, n in (
@@ -106,6 +107,17 @@ def loads_fis(text: str, name: str = "<string>") -> dict:
         raise ctx.err(None, "Rules", "missing [Rules] section")
     desc["rules"] = _rules(sections["Rules"], desc, n_rules, ctx)
     return desc
+
+
+def _resolution(text: str, ctx: _Ctx) -> int:
+    """The sampling resolution from the comment the writer leaves, else 1001."""
+    for no, line in enumerate(text.splitlines(), start=1):
+        if line.startswith(_RESOLUTION_TAG):
+            value = line[len(_RESOLUTION_TAG) :].strip()
+            if not re.fullmatch(r"\d{1,8}", value) or int(value) < 3:
+                raise ctx.err(no, "fuzzy_l1.resolution", f"{value!r} is not a whole number >= 3")
+            return int(value)
+    return 1001
 
 
 def _split_sections(text: str, ctx: _Ctx) -> dict:
@@ -308,6 +320,8 @@ def dumps_fis(desc: dict) -> str:
         methods[key] = table[desc[key]]
     notes = [*scaling_notes(), *desc.get("notes", [])]
     out = [f"% {n}" for n in notes]
+    # .fis has no field for it; read back by read_fis, a comment to everyone else.
+    out.append(f"{_RESOLUTION_TAG}{int(desc.get('resolution', 1001))}")
     body = [
         "[System]",
         f"Name='{_name(desc['name'])}'",
@@ -367,8 +381,23 @@ def _dump_variable(var: dict, sec: str, notes: list) -> list:
                 f"as {mtype} [{' '.join(fmt(v) for v in p)}], equal to "
                 f"[{' '.join(fmt(v) for v in params)}] on the range (Octave needs strict order)"
             )
+        if _vertical_inside(mtype, p):
+            notes.append(
+                f"% {sec}.MF{j} {label!r}: a vertical side inside the range; valid MATLAB, "
+                "but GNU Octave's fuzzy-logic-toolkit rejects it and no shape it accepts is "
+                "equal to it"
+            )
         lines.append(f"MF{j}='{_name(label)}':'{mtype}',[{' '.join(fmt(v) for v in p)}]")
     return lines
+
+
+def _vertical_inside(mtype: str, p: list) -> bool:
+    """Whether a written trimf / trapmf still has a side of zero width."""
+    if mtype == "trimf":
+        return not p[0] < p[1] < p[2]
+    if mtype == "trapmf":
+        return not (p[0] < p[1] and p[2] < p[3])
+    return False
 
 
 def _fis_mf(kind: str, p: list, lo: float, hi: float) -> tuple[str, list]:

@@ -443,7 +443,8 @@ def dumps_fll(desc: dict) -> str:
             for label, kind, params in var["terms"]:
                 cls, order = _KIND_TO_CLASS[kind]
                 fll_params = [0.0] * len(order)
-                for fll_i, desc_i in enumerate(order):
+                # Reading takes desc[i] = fll[order[i]]; writing inverts that.
+                for desc_i, fll_i in enumerate(order):
                     fll_params[fll_i] = params[desc_i]
                 lines.append(
                     f"  term: {_check_name(label)} {cls} {' '.join(fmt(v) for v in fll_params)}"
