@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _interop_systems import SHAPES, random_gain, sample_points
 
+from _interop_systems import SHAPES, random_gain, sample_points
 from fuzzy_l1 import FuzzyGain, simulate
 from fuzzy_l1._interop import dumps_fis, dumps_fll, loads_fis, loads_fll
 from fuzzy_l1.presets import paper_scenario

@@ -1,0 +1,157 @@
+"""Files checked in GNU Octave's fuzzy-logic-toolkit: ``readfis`` + ``evalfis`` on
+exported files agree with ``evaluate`` within the sampling error of ``evalfis`` at N
+output points, and that error shrinks as N grows; files written by Octave's
+``writefis`` import here and evaluate the same.
+
+``evalfis`` samples the output range on N points (``linspace``) and takes ``trapz``
+ratios: its centroid error is O(h^2), h = range / (N - 1), where the set is continuous,
+O(h) at a jump. Skipped, with the reason shown, only where Octave or the toolkit is not
+installed (``.ci/run`` installs both).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from _interop_systems import random_gain, sample_points
+
+from fuzzy_l1 import FuzzyGain
+from fuzzy_l1._interop import dumps_fis
+
+OCTAVE = shutil.which("octave")
+TOOLKIT = Path("/usr/share/octave/packages")
+
+
+def _toolkit_dir() -> Path | None:
+    hits = sorted(TOOLKIT.glob("fuzzy-logic-toolkit-*")) if TOOLKIT.exists() else []
+    return hits[-1] if hits else None
+
+
+pytestmark = pytest.mark.skipif(
+    OCTAVE is None or _toolkit_dir() is None,
+    reason="GNU Octave with fuzzy-logic-toolkit is not installed "
+    "(apt-get install octave octave-fuzzy-logic-toolkit)",
+)
+
+NS = (101, 1001, 10001)
+
+
+def _octave(script: str, cwd: Path) -> str:
+    run = subprocess.run(
+        [OCTAVE, "--no-gui", "--quiet", "--no-window-system", "--eval", script],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    return run.stdout
+
+
+def _evalfis(fis: Path, pts: np.ndarray, ns=NS, output: int = 1) -> np.ndarray:
+    """Octave's ``evalfis`` at ``pts`` for each N: shape ``(len(ns), len(pts))``."""
+    np.savetxt(fis.parent / "pts.txt", pts, fmt="%.17g")
+    script = (
+        "pkg load fuzzy-logic-toolkit; "
+        f"fis = readfis('{fis.name}'); x = load('pts.txt'); "
+        f"if columns(x) != {pts.shape[1]}, x = x'; end; "
+        f"for N = [{' '.join(map(str, ns))}], y = evalfis(x, fis, N); "
+        f"printf('%.17g ', y(:, {output})); printf('\\n'); end"
+    )
+    out = _octave(script, fis.parent)
+    return np.array([[float(v) for v in line.split()] for line in out.strip().splitlines()])
+
+
+def _errors(gain: FuzzyGain, fis: Path, pts: np.ndarray, scale: float) -> np.ndarray:
+    ours = gain.evaluate_many(pts)
+    keep = np.isfinite(ours)
+    theirs = _evalfis(fis, pts[keep])
+    return np.max(np.abs(theirs - ours[keep]), axis=1) / scale
+
+
+def _octave_paper() -> FuzzyGain:
+    """The paper FLC with VL's vertical side (at 10, inside [0, 12]) given a width of
+    1e-9: the toolkit rejects zero-width sides it cannot move outside the range."""
+    desc = FuzzyGain.paper().description()
+    terms = desc["outputs"][0]["terms"]
+    label, kind, (l, c, h) = terms[-1]
+    terms[-1] = (label, kind, [l, c, h + 1e-9])
+    return FuzzyGain.from_description(desc)
+
+
+def test_paper_flc_in_octave(tmp_path):
+    g = _octave_paper()
+    ref = FuzzyGain.paper()
+    fis = tmp_path / "paper.fis"
+    g.to_fis(fis)
+    pts = sample_points(g, 15, seed=1)
+    # The widened side moves the output by about its width only.
+    assert np.nanmax(np.abs(g.evaluate_many(pts) - ref.evaluate_many(pts))) < 1e-8
+    err = _errors(g, fis, pts, 12.0)
+    print("paper FLC, max |evalfis - evaluate| / range for N =", NS, ":", err)
+    h = 1.0 / (np.array(NS) - 1)
+    assert np.all(err <= 2.0 * h), err
+    assert err[-1] < err[0] / 20
+
+
+@pytest.mark.parametrize(
+    "seed", [*range(3), *(pytest.param(s, marks=pytest.mark.slow) for s in range(3, 8))]
+)
+def test_random_exports_in_octave(tmp_path, seed):
+    # Our own sampling (for shapes that are not piecewise linear) made fine enough
+    # that the comparison measures Octave's error.
+    desc = random_gain(1000 + seed, octave=True).description()
+    desc["resolution"] = 200_001
+    g = FuzzyGain.from_description(desc)
+    if g.operators["defuzzifier"] == "bisector":
+        pytest.skip("the toolkit's bisector returns a sample index, not a point (0.4.6)")
+    # The toolkit calls probor algebraic_sum; the file says probor, as MATLAB does.
+    text = dumps_fis(desc).replace("'probor'", "'algebraic_sum'")
+    fis = tmp_path / "r.fis"
+    fis.write_text(text)
+    pts = sample_points(g, 10, seed=seed)
+    ours = g.evaluate_many(pts)
+    if not np.any(np.isfinite(ours)):
+        pytest.skip("no rule fires at the sampled points")
+    lo, hi = g.output.universe
+    err = _errors(g, fis, pts, hi - lo)
+    print(f"seed {seed} {g.operators}: relative errors for N = {NS}: {err}")
+    h = 1.0 / (np.array(NS) - 1)
+    if g.operators["defuzzifier"] == "centroid":
+        assert np.all(err <= 4.0 * h), err
+        assert err[-1] <= max(err[0] / 20, 1e-9), err
+    else:
+        # Maximum-based methods pick a sample: off by at most one step of either grid.
+        assert np.all(err <= h + 1e-5), err
+
+
+def test_files_written_by_octave_import(tmp_path):
+    src = _toolkit_dir() / "mamdani_tip_calculator.fis"
+    _octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'tip');", tmp_path)
+    written = tmp_path / "tip.fis"
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(1, 10, (10, 2))
+    for k, name in ((1, "Tip"), (2, "Check-Plus-Tip")):
+        g = FuzzyGain.from_fis(written, output=name)
+        # Gaussian output terms: sampled here too, finely enough to see Octave's error.
+        desc = g.description()
+        desc["resolution"] = 200_001
+        fine = FuzzyGain.from_description(desc)
+        lo, hi = g.output.universe
+        theirs = _evalfis(written, pts, ns=(101, 1001, 10001), output=k)
+        err = np.max(np.abs(theirs - fine.evaluate_many(pts)), axis=1) / (hi - lo)
+        print(f"Octave-written {name}: relative errors at N = 101, 1001, 10001: {err}")
+        assert err[0] < 1e-3 and err[2] < err[0] / 50, err
+        # At the default resolution the difference is our own sampling error.
+        assert np.max(np.abs(g.evaluate_many(pts) - fine.evaluate_many(pts))) / (hi - lo) < 1e-5
+
+
+def test_sugeno_files_from_octave_are_refused(tmp_path):
+    src = _toolkit_dir() / "heart_disease_risk.fis"
+    _octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'h');", tmp_path)
+    with pytest.raises(ValueError, match=r"h\.fis:\d+: System\.Type: 'sugeno'"):
+        FuzzyGain.from_fis(tmp_path / "h.fis")
