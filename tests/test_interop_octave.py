@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _interop_systems import random_gain, sample_points
 
+from _interop_systems import random_gain, sample_points
 from fuzzy_l1 import FuzzyGain
 from fuzzy_l1._interop import dumps_fis
 
@@ -78,8 +78,8 @@ def _octave_paper() -> FuzzyGain:
     1e-9: the toolkit rejects zero-width sides it cannot move outside the range."""
     desc = FuzzyGain.paper().description()
     terms = desc["outputs"][0]["terms"]
-    label, kind, (l, c, h) = terms[-1]
-    terms[-1] = (label, kind, [l, c, h + 1e-9])
+    label, kind, (left, c, h) = terms[-1]
+    terms[-1] = (label, kind, [left, c, h + 1e-9])
     return FuzzyGain.from_description(desc)
 
 

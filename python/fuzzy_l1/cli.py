@@ -9,6 +9,8 @@ Examples::
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
+    fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
+    fuzzy-l1 simulate --case 1 --fis flc.fis       # a MATLAB/Octave Mamdani FLC
 
 Your own plant (scenario files, docs/SCENARIO_FILES.md):
 
@@ -75,6 +77,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="'fixed' (k = 20), 'fuzzy' (the file's [fuzzy], else the hand-picked output "
         "MFs), or a result.json from 'fuzzy-l1 optimize'",
     )
+    sim.add_argument(
+        "--fis",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="schedule with the Mamdani system of a MATLAB/Octave .fis file (instead of --gain)",
+    )
     sim.add_argument("--json", action="store_true", help="print the metrics as JSON")
     sim.add_argument(
         "--plot",
@@ -96,6 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+
+    _add_export(sub)
 
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
@@ -121,6 +132,24 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_examples(parser)
     return parser
+
+
+def _add_export(sub) -> None:
+    exp = sub.add_parser("export", help="write a tuned FLC as a .fis or .fll file")
+    exp.add_argument("--gain", required=True, help="'fuzzy' or a result.json from optimize")
+    exp.add_argument("--format", choices=("fis", "fll"), required=True)
+    exp.add_argument("-o", "--out", type=Path, required=True, metavar="FILE")
+    exp.add_argument("--force", action="store_true", help="overwrite an existing file")
+
+
+def _cmd_export(args) -> int:
+    """Writes the paper FLC with the given output parameters as .fis or .fll."""
+    from .fuzzy_gain import FuzzyGain
+
+    gain = FuzzyGain.paper(_gain(args.gain))
+    getattr(gain, f"to_{args.format}")(args.out, overwrite=args.force)
+    print(f"wrote {args.out}")
+    return 0
 
 
 def _scenario(args):
@@ -176,7 +205,11 @@ def _cmd_simulate(args) -> int:
     from .simulation import simulate
 
     sc = _scenario(args)
-    if args.scenario is not None:
+    if args.fis is not None:
+        from .fuzzy_gain import FuzzyGain
+
+        res = simulate(sc, FuzzyGain.from_fis(args.fis))
+    elif args.scenario is not None:
         from .cli_files import experiment_of, gain_of
 
         res = simulate(sc, gain_of(args.gain, experiment_of(args)))
@@ -285,6 +318,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["export"] = _cmd_export
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -138,17 +138,19 @@ pub(crate) fn defuzzify(
         }
         Defuzzifier::MeanOfMaximum => {
             if exact {
-                mean_of_maximum(|f| for_each_exact_piece(set, scratch, f))?
+                mean_of_maximum(EXACT_TOL, |f| for_each_exact_piece(set, scratch, f))?
             } else {
-                mean_of_maximum(|f| for_each_sampled_piece(set, resolution, f))?
+                mean_of_maximum(0.0, |f| for_each_sampled_piece(set, resolution, f))?
             }
         }
         Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
             let largest = method == Defuzzifier::LargestOfMaximum;
             if exact {
-                extreme_of_maximum(largest, |f| for_each_exact_piece(set, scratch, f))?
+                extreme_of_maximum(largest, EXACT_TOL, |f| {
+                    for_each_exact_piece(set, scratch, f)
+                })?
             } else {
-                extreme_of_maximum(largest, |f| for_each_sampled_piece(set, resolution, f))?
+                extreme_of_maximum(largest, 0.0, |f| for_each_sampled_piece(set, resolution, f))?
             }
         }
     };
@@ -233,15 +235,18 @@ fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece))) -> Option<f64> {
     found.or((!last.is_nan()).then_some(last))
 }
 
-fn mean_of_maximum(mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
+/// Relative tolerance on the height for the exact path, where plateaus reached through
+/// different lines can differ in the last bits. The sampled path uses none: a smooth
+/// set with a flat top (a bell with a large slope) would otherwise have a wide "maximum".
+const EXACT_TOL: f64 = 1e-9;
+
+fn mean_of_maximum(tol: f64, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
     let mut height = 0.0f64;
     walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
     if height <= 0.0 {
         return None;
     }
-    // Plateaus reached through different lines can differ in the last bits.
-    let tol = 1e-9 * height;
-    let top = height - tol;
+    let top = height - tol * height;
     let (mut len, mut moment) = (0.0, 0.0);
     let (mut pts_sum, mut pts_n, mut last_pt) = (0.0, 0usize, f64::NAN);
     walk(&mut |p: Piece| {
@@ -269,13 +274,17 @@ fn mean_of_maximum(mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
 
 /// The smallest (or, with `largest`, the largest) point where the set reaches its
 /// height, to the same relative tolerance as [`mean_of_maximum`].
-fn extreme_of_maximum(largest: bool, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
+fn extreme_of_maximum(
+    largest: bool,
+    tol: f64,
+    mut walk: impl FnMut(&mut dyn FnMut(Piece)),
+) -> Option<f64> {
     let mut height = 0.0f64;
     walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
     if height <= 0.0 {
         return None;
     }
-    let top = height - 1e-9 * height;
+    let top = height - tol * height;
     let mut found: Option<f64> = None;
     walk(&mut |p: Piece| {
         for (x, v) in [(p.x0, p.v0), (p.x1, p.v1)] {

@@ -145,10 +145,10 @@ def scaling_notes() -> list[str]:
     ]
 
 
-def validate_variable(var: dict, path: str, head: int | None, lines: dict, key: str) -> None:
+def validate_variable(var: dict, path: str, head: int | None, keys: dict, key: str) -> None:
     """Compiles ``var`` alone in the core so that a bad shape (unordered triangle,
-    ``sigma <= 0``, …) is reported here with the file, the line of its term and ``key``;
-    ``lines`` maps term labels to their line numbers."""
+    ``sigma <= 0``, …) is reported here with the file, the line of its term and its key;
+    ``keys`` maps term labels to ``(line, key)``."""
     from .. import _core
     from ..errors import FuzzyL1Error
 
@@ -157,6 +157,8 @@ def validate_variable(var: dict, path: str, head: int | None, lines: dict, key: 
     except FuzzyL1Error as exc:
         field = exc.field or ""
         label = field.rsplit(".", 1)[-1].split("[", 1)[0]
-        line = lines.get(label, head)
-        sub = f"{key}.{label}" if label in lines else key
-        raise FuzzyFileError(f"{sub}: {exc}", field=sub, path=path, line=line) from None
+        line, sub = keys.get(label, (head, key))
+        msg = str(exc)
+        if field and msg.startswith(field):
+            msg = msg[len(field) :].lstrip(": ")
+        raise FuzzyFileError(f"{sub} ({label}): {msg}", field=sub, path=path, line=line) from None

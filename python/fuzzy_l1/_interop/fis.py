@@ -75,12 +75,15 @@ def loads_fis(text: str, name: str = "<string>") -> dict:
     if "System" not in sections:
         raise ctx.err(None, "System", "missing [System] section")
     sysd, sys_line = _keys(sections["System"], ctx, "System", _SYSTEM_KEYS)
+    if "Type" in sysd:  # first: a Sugeno file should say so, not "key missing"
+        kind = _quoted(sysd["Type"], ctx, "System.Type").lower()
+        if kind != "mamdani":
+            raise ctx.err(
+                sysd["Type"][1], "System.Type", f"{kind!r} is not supported (Mamdani only)"
+            )
     for key in _SYSTEM_KEYS:
         if key not in sysd:
             raise ctx.err(sys_line, f"System.{key}", "missing")
-    kind = _quoted(sysd["Type"], ctx, "System.Type").lower()
-    if kind != "mamdani":
-        raise ctx.err(sysd["Type"][1], "System.Type", f"{kind!r} is not supported (Mamdani only)")
     counts = {}
     for key, top in (("NumInputs", MAX_VARIABLES), ("NumOutputs", MAX_VARIABLES)):
         counts[key] = _count(sysd[key], ctx, f"System.{key}", 1, top)
@@ -219,8 +222,8 @@ def _variable(sections: dict, sec: str, ctx: _Ctx) -> dict:
     if extra:
         raise ctx.err(d[extra[0]][1], f"{sec}.{extra[0]}", f"beyond NumMFs={n_mfs}")
     var = {"name": _quoted(d["Name"], ctx, f"{sec}.Name"), "universe": [lo, hi], "terms": terms}
-    lines = {t[0]: d[f"MF{j + 1}"][1] for j, t in enumerate(terms)}
-    validate_variable(var, ctx.name, rno, lines, sec)
+    keys = {t[0]: (d[f"MF{j + 1}"][1], f"{sec}.MF{j + 1}") for j, t in enumerate(terms)}
+    validate_variable(var, ctx.name, rno, keys, sec)
     return var
 
 

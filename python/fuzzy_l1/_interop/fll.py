@@ -214,7 +214,7 @@ def _variable(kind: str, vname: str, head: int, body, ctx: _Ctx):
             if len(terms) >= MAX_TERMS:
                 raise ctx.err(no, f"{vname}.term", f"more than {MAX_TERMS} terms")
             terms.append(_term(value, no, vname, ctx))
-            term_lines.setdefault(terms[-1][0], no)
+            term_lines.setdefault(terms[-1][0], (no, f"{vname}.{terms[-1][0]}"))
             if terms[-1][0] in {t[0] for t in terms[:-1]}:
                 raise ctx.err(no, f"{vname}.term", f"duplicate term {terms[-1][0]!r}")
     if not terms:
