@@ -13,8 +13,8 @@ import re
 
 import numpy as np
 import pytest
-from _interop_systems import random_gain, sample_points
 
+from _interop_systems import random_gain, sample_points
 from fuzzy_l1 import FuzzyGain
 from fuzzy_l1._interop import dumps_fll
 

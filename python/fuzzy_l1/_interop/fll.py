@@ -119,7 +119,7 @@ def _blocks(text: str, ctx: _Ctx) -> list:
         if ":" not in line:
             raise ctx.err(no, line.strip()[:40], "expected 'key: value'")
         key, value = line.split(":", 1)
-        key, value = key.strip(), value.strip()
+        key, value = key.strip() or "<empty key>", value.strip()
         if not raw[0].isspace():
             if key not in ("Engine", "InputVariable", "OutputVariable", "RuleBlock"):
                 raise ctx.err(no, key, "unknown block")
