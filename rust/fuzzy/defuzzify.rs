@@ -12,6 +12,7 @@
 //! [`Defuzzifier`]).
 
 use super::mf::MembershipFn;
+use super::quadrature::area_and_moment;
 use super::{Aggregation, Defuzzifier, Implication};
 
 /// The aggregated output set of one evaluation: each output term implied at its level,
@@ -446,23 +447,9 @@ fn for_each_sampled_piece(set: &AggregatedSet, resolution: usize, mut f: impl Fn
 }
 
 fn simpson_centroid(set: &AggregatedSet, resolution: usize) -> Option<f64> {
-    let (n, h) = grid(set.universe, resolution);
+    let (n, _) = grid(set.universe, resolution);
     let [lo, hi] = set.universe;
-    let (mut area, mut moment) = (0.0, 0.0);
-    for k in 0..n {
-        let x = if k == n - 1 { hi } else { lo + k as f64 * h };
-        let w = if k == 0 || k == n - 1 {
-            1.0
-        } else if k % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        let v = w * set.membership(x);
-        area += v;
-        moment += v * x;
-    }
-    // The common factor h / 3 cancels.
+    let (area, moment) = area_and_moment(lo, hi, n, &|y| set.membership(y));
     ratio(moment, area)
 }
 

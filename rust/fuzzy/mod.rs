@@ -25,6 +25,7 @@ pub mod engine;
 pub mod logic;
 pub mod mf;
 pub mod paper;
+mod quadrature;
 pub mod rules;
 pub mod shapes;
 
@@ -152,11 +153,13 @@ impl Aggregation {
 
 /// How the aggregated output set becomes one number.
 ///
-/// For piecewise-linear output terms `Centroid`, `Bisector` and `MeanOfMaximum` are exact.
-/// With an active Gaussian term the set is sampled on `resolution` points (`n`, bumped to
-/// the next odd number): `Centroid` uses composite Simpson's rule on that grid (error
-/// `O(h^2)` where the set has kinks, `O(h^4)` where it is smooth, `h = (hi-lo)/(n-1)`);
-/// `Bisector` and `MeanOfMaximum` use the piecewise-linear interpolant of the samples.
+/// For piecewise-linear output sets (under max, sum or bounded-sum aggregation) every
+/// method is exact. Otherwise (smooth shapes, probor aggregation) `Centroid` integrates
+/// by adaptive Simpson quadrature started on the `resolution`-point grid (`n`, bumped to
+/// the next odd number), to an absolute error of about `1e-12 (hi - lo)` in the area
+/// (see `quadrature.rs` for the bound and its conditions); `Bisector` and the maximum
+/// methods use the piecewise-linear interpolant of the samples on that grid (error up to
+/// `h = (hi - lo) / (n - 1)`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Defuzzifier {
     /// `∫ y mu(y) dy / ∫ mu(y) dy` over the output universe.
