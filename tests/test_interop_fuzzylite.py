@@ -22,6 +22,10 @@ fl = pytest.importorskip("fuzzylite", reason="pyfuzzylite is in the test extra")
 
 RES = (100, 1000, 10000)
 
+# fuzzylite evaluates every branch of its vectorised shapes, dividing by zero-width
+# sides it then discards.
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+
 
 def _process(text: str, names: list[str], out: str, pts: np.ndarray) -> np.ndarray:
     engine = fl.FllImporter().from_string(text)

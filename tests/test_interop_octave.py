@@ -106,9 +106,10 @@ def test_random_exports_in_octave(tmp_path, seed):
     # that the comparison measures Octave's error.
     desc = random_gain(1000 + seed, octave=True).description()
     desc["resolution"] = 200_001
+    if desc["defuzzifier"] == "bisector":
+        # The toolkit's bisector (0.4.6) returns a sample index, not a point.
+        desc["defuzzifier"] = "centroid"
     g = FuzzyGain.from_description(desc)
-    if g.operators["defuzzifier"] == "bisector":
-        pytest.skip("the toolkit's bisector returns a sample index, not a point (0.4.6)")
     # The toolkit calls probor algebraic_sum; the file says probor, as MATLAB does.
     text = dumps_fis(desc).replace("'probor'", "'algebraic_sum'")
     fis = tmp_path / "r.fis"

@@ -45,6 +45,8 @@ class FuzzySystem:
         aggregation: str = "max",
         defuzzifier: str = "centroid",
         resolution: int = 1001,
+        or_op: str = "max",
+        logic: list[tuple[str, list[bool]]] | None = None,
     ) -> None: ...
     @staticmethod
     def paper(params: list[float]) -> FuzzySystem: ...
