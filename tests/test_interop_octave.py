@@ -156,3 +156,37 @@ def test_sugeno_files_from_octave_are_refused(tmp_path):
     _octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'h');", tmp_path)
     with pytest.raises(ValueError, match=r"h\.fis:\d+: System\.Type: 'sugeno'"):
         FuzzyGain.from_fis(tmp_path / "h.fis")
+
+
+def test_octave_built_system_with_or_not_and_smooth_shapes(tmp_path):
+    """A system built and written in Octave (newfis/addvar/addmf/addrule/writefis) with
+    OR and NOT rules, a don't-care input, weights and smooth shapes reads here and
+    evaluates as Octave does."""
+    script = """pkg load fuzzy-logic-toolkit;
+fis = newfis('o', 'mamdani', 'prod', 'algebraic_sum', 'min', 'sum', 'centroid');
+fis = addvar(fis, 'input', 'a', [0 1]);
+fis = addmf(fis, 'input', 1, 'lo', 'zmf', [0.1 0.7]);
+fis = addmf(fis, 'input', 1, 'hi', 'gbellmf', [0.3 2 1]);
+fis = addvar(fis, 'input', 'b', [-1 1]);
+fis = addmf(fis, 'input', 2, 'n', 'sigmf', [-6 0]);
+fis = addmf(fis, 'input', 2, 'p', 'pimf', [-0.2 0.3 0.6 1.2]);
+fis = addvar(fis, 'output', 'y', [0 10]);
+fis = addmf(fis, 'output', 1, 's', 'gauss2mf', [1 2 1.5 3]);
+fis = addmf(fis, 'output', 1, 'm', 'trapmf', [2 4 6 8]);
+fis = addmf(fis, 'output', 1, 'l', 'psigmf', [3 6 -3 9.5]);
+fis = addrule(fis, [1 1 1 1 1; 2 -2 3 0.5 2; 0 2 2 0.8 1; -1 0 3 1 1]);
+writefis(fis, 'built');"""
+    _octave(script.replace("\n", " "), tmp_path)
+    written = tmp_path / "built.fis"
+    g = FuzzyGain.from_fis(written)
+    assert [r.connective for r in g.rules] == ["and", "or", "and", "and"]
+    assert g.rules[1].negated == (False, True) and g.rules[3].negated == (True, False)
+    assert g.rules[2].antecedents[0] is None and g.rules[1].weight == 0.5
+    desc = g.description()
+    desc["resolution"] = 200_001
+    fine = FuzzyGain.from_description(desc)
+    pts = np.column_stack([np.linspace(0.05, 0.95, 8), np.linspace(-0.9, 0.9, 8)])
+    theirs = _evalfis(written, pts, ns=(101, 1001, 10001))
+    err = np.max(np.abs(theirs - fine.evaluate_many(pts)), axis=1) / 10.0
+    print("Octave-built system: relative errors at N = 101, 1001, 10001:", err)
+    assert err[0] < 1e-3 and err[2] < err[0] / 50, err
