@@ -3,8 +3,8 @@
 use super::defuzzify::{defuzzify, weighted_average, AggregatedSet, Scratch};
 use super::logic::{validate_logic, Connective, OrOp, RuleLogic};
 use super::mf::{MembershipFn, Variable};
+use super::operators::{Aggregation, AndOp, Defuzzifier, Implication};
 use super::rules::{validate_rules, Rule};
-use super::{Aggregation, AndOp, Defuzzifier, Implication};
 use crate::error::{CoreError, Result};
 
 /// Default number of sample points for numerical defuzzification (used only when an
@@ -54,12 +54,12 @@ pub struct FuzzySystem {
 /// the accessors (for diagnostics and plots).
 #[derive(Debug, Clone)]
 pub struct Workspace {
-    memberships: Vec<f64>,
-    levels: Vec<f64>,
-    sums: Vec<f64>,
+    pub(super) memberships: Vec<f64>,
+    pub(super) levels: Vec<f64>,
+    pub(super) sums: Vec<f64>,
     /// Firing strength per rule (filled for per-rule aggregation only).
-    strengths: Vec<f64>,
-    scratch: Scratch,
+    pub(super) strengths: Vec<f64>,
+    pub(super) scratch: Scratch,
 }
 
 impl Workspace {
@@ -406,7 +406,3 @@ fn peak_mean(terms: &[MembershipFn], levels: &[f64], universe: [f64; 2]) -> Opti
     }
     (den > 0.0).then(|| num / den)
 }
-
-#[cfg(test)]
-#[path = "engine_tests.rs"]
-mod tests;

@@ -92,7 +92,3 @@ pub(crate) fn validate_logic(logic: &[RuleLogic], n_rules: usize, n_inputs: usiz
     }
     Ok(())
 }
-
-#[cfg(test)]
-#[path = "logic_tests.rs"]
-mod tests;

@@ -243,7 +243,3 @@ impl Shape {
         }
     }
 }
-
-#[cfg(test)]
-#[path = "shapes_tests.rs"]
-mod tests;

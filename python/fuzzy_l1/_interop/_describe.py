@@ -31,7 +31,8 @@ import math
 import os
 from pathlib import Path
 
-from ..errors import FuzzyFileError
+from .._native import _core
+from ..errors import FuzzyFileError, FuzzyL1Error
 
 #: Parameter count of each membership kind.
 PARAM_COUNT = {
@@ -149,9 +150,6 @@ def validate_variable(var: dict, path: str, head: int | None, keys: dict, key: s
     """Compiles ``var`` alone in the core so that a bad shape (unordered triangle,
     ``sigma <= 0``, …) is reported here with the file, the line of its term and its key;
     ``keys`` maps term labels to ``(line, key)``."""
-    from .. import _core
-    from ..errors import FuzzyL1Error
-
     try:
         _core.FuzzySystem([var], var, [([0], 0, 1.0)])
     except FuzzyL1Error as exc:
