@@ -9,6 +9,8 @@ Examples::
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
+    fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
+    fuzzy-l1 simulate --case 1 --fis flc.fis       # a MATLAB/Octave Mamdani FLC
 
 Your own plant (scenario files, docs/SCENARIO_FILES.md):
 
@@ -30,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._model.fuzzy_gain import FuzzyGain
 from .._native import _core
 from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
 from .._simulation import simulate
@@ -104,6 +107,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
 
+    _add_interop(sub, sim)
+
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
     ini.add_argument("--force", action="store_true", help="overwrite existing files")
@@ -126,6 +131,30 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--no-progress", action="store_true")
     add_examples(parser)
     return parser
+
+
+def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
+    """``simulate --fis`` and the ``export`` sub-command (docs/INTEROP.md)."""
+    sim.add_argument(
+        "--fis",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="schedule with the Mamdani system of a MATLAB/Octave .fis file (instead of --gain)",
+    )
+    exp = sub.add_parser("export", help="write a tuned FLC as a .fis or .fll file")
+    exp.add_argument("--gain", required=True, help="'fuzzy' or a result.json from optimize")
+    exp.add_argument("--format", choices=("fis", "fll"), required=True)
+    exp.add_argument("-o", "--out", type=Path, required=True, metavar="FILE")
+    exp.add_argument("--force", action="store_true", help="overwrite an existing file")
+
+
+def _cmd_export(args) -> int:
+    """Writes the paper FLC with the given output parameters as .fis or .fll."""
+    gain = FuzzyGain.paper(_gain(args.gain))
+    getattr(gain, f"to_{args.format}")(args.out, overwrite=args.force)
+    print(f"wrote {args.out}")
+    return 0
 
 
 def _scenario(args):
@@ -171,7 +200,9 @@ def _cmd_show(args) -> int:
 
 def _cmd_simulate(args) -> int:
     sc = _scenario(args)
-    if args.scenario is not None:
+    if args.fis is not None:
+        res = simulate(sc, FuzzyGain.from_fis(args.fis))
+    elif args.scenario is not None:
         res = simulate(sc, gain_of(args.gain, experiment_of(args)))
     else:
         res = simulate(sc, _gain(args.gain))
@@ -269,6 +300,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["export"] = _cmd_export
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

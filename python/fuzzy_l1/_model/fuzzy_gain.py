@@ -5,10 +5,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
+from .._interop import read_fis, read_fll, write_fis, write_fll
+from .._interop.convert import compile_from_file, gain_description, gain_from_description
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .paper import (
@@ -25,18 +26,35 @@ from .paper import (
 
 __all__ = ["Term", "FuzzyVariable", "FuzzyRule", "FuzzyGain", "table_rules"]
 
-#: Parameters per term kind; the kinds are the core's (a test checks the two agree).
-_PARAMS = {"triangle": 3, "trapezoid": 4, "gaussian": 2}
+#: Parameters per term kind; the kinds are the core's (a test checks the two agree). After
+#: the piecewise-linear three come the other MATLAB shapes, by their MATLAB names and
+#: parameter order.
+_PARAMS = {
+    "triangle": 3,
+    "trapezoid": 4,
+    "gaussian": 2,
+    "gauss2mf": 4,
+    "gbellmf": 3,
+    "sigmf": 2,
+    "dsigmf": 4,
+    "psigmf": 4,
+    "smf": 2,
+    "zmf": 2,
+    "pimf": 4,
+    "constant": 1,
+}
 TERM_KINDS: tuple[str, ...] = tuple(_core.KINDS["term"])
 
 
 @dataclass(frozen=True)
 class Term:
     """A linguistic term: ``kind`` in triangle ``(l, c, h)``, trapezoid ``(a, b, c, d)``,
-    gaussian ``(mean, sigma)``."""
+    gaussian ``(mean, sigma)``, or one of MATLAB's ``gauss2mf``, ``gbellmf``, ``sigmf``,
+    ``dsigmf``, ``psigmf``, ``smf``, ``zmf``, ``pimf``, ``constant`` with MATLAB's
+    parameters (see docs/INTEROP.md)."""
 
     label: str
-    kind: Literal["triangle", "trapezoid", "gaussian"]
+    kind: str
     params: tuple
 
     def __post_init__(self) -> None:
@@ -94,11 +112,15 @@ class FuzzyVariable:
 @dataclass(frozen=True)
 class FuzzyRule:
     """``IF inputs[i] IS antecedents[i] AND … THEN output IS consequent`` (weight in
-    [0, 1]); an antecedent ``None`` means "don't care"."""
+    [0, 1]); an antecedent ``None`` means "don't care". ``connective`` "or" joins the
+    antecedents with the OR operator instead; ``negated[i]`` true reads input ``i``'s
+    term as ``NOT term`` (empty: none negated)."""
 
     antecedents: tuple
     consequent: str
     weight: float = 1.0
+    connective: str = "and"
+    negated: tuple = ()
 
 
 def table_rules(table, rows, cols) -> tuple[FuzzyRule, ...]:
@@ -118,9 +140,13 @@ class FuzzyGain:
     ``rules`` is a list of :class:`FuzzyRule`, or for two inputs a table of output labels
     whose rows range over the terms of ``inputs[1]`` and columns over ``inputs[0]``, in
     the order of their ``terms`` (the paper prints its table this way: rows Δe, columns e).
-    Operators: ``and_op`` min | product, ``implication`` min | product, ``aggregation``
-    max | bounded_sum (alias sum), ``defuzzifier`` centroid | bisector | mom |
-    weighted_average. ``resolution``: sample points used only for Gaussian output terms.
+    Operators: ``and_op`` min | product, ``or_op`` max | probor, ``implication``
+    min | product, ``aggregation`` max | bounded_sum (alias sum) | unbounded_sum | probor,
+    ``defuzzifier`` centroid | bisector | mom | som | lom | weighted_average.
+    ``resolution``: sample points used only for output sets that are not piecewise linear.
+
+    ``to_fis`` / ``from_fis`` and ``to_fll`` / ``from_fll`` write and read the system as a
+    MATLAB/Octave or fuzzylite file (docs/INTEROP.md).
     """
 
     def __init__(
@@ -134,6 +160,7 @@ class FuzzyGain:
         aggregation: str = "max",
         defuzzifier: str = "centroid",
         resolution: int = 1001,
+        or_op: str = "max",
     ) -> None:
         self.inputs = tuple(inputs)
         self.output = output
@@ -144,6 +171,7 @@ class FuzzyGain:
             "aggregation": aggregation,
             "defuzzifier": defuzzifier,
             "resolution": int(resolution),
+            "or_op": or_op,
         }
         self.params: np.ndarray | None = None
         core_rules = [
@@ -157,8 +185,13 @@ class FuzzyGain:
             )
             for r, rule in enumerate(self.rules)
         ]
+        logic = [(r.connective, [bool(n) for n in r.negated]) for r in self.rules]
         self.system = _core.FuzzySystem(
-            [v.to_core() for v in self.inputs], self.output.to_core(), core_rules, **self.operators
+            [v.to_core() for v in self.inputs],
+            self.output.to_core(),
+            core_rules,
+            logic=logic,
+            **self.operators,
         )
 
     def _normalise_rules(self, rules) -> tuple[FuzzyRule, ...]:
@@ -215,13 +248,49 @@ class FuzzyGain:
         gain.rules = tuple(
             sorted(rules, key=lambda r: (order[r.antecedents[1]], order[r.antecedents[0]]))
         )
-        gain.operators = dict(PAPER_OPERATORS)
+        gain.operators = {**PAPER_OPERATORS, "or_op": "max"}
         # The core's own paper system: it also accepts the box corner VL_l = VL_c = 8,
         # where VL is a zero-width triangle that the general constructor rejects.
         gain.system = _core.FuzzySystem.paper([float(v) for v in arr])
         gain.params = arr.copy()
         gain.params.setflags(write=False)
         return gain
+
+    def description(self) -> dict:
+        """The neutral description the file codecs read and write (layout in
+        ``fuzzy_l1._interop._describe``)."""
+        return gain_description(self)
+
+    @classmethod
+    def from_description(cls, desc: dict, output: str | None = None) -> FuzzyGain:
+        """The schedule of output ``output`` (a name; optional when there is one) of a
+        description. Rules that do not act on that output are left out: Mamdani outputs
+        do not interact, so the gain is the same as the full system's."""
+        return gain_from_description(cls, desc, output, (Term, FuzzyVariable, FuzzyRule))
+
+    def to_fis(self, path, overwrite: bool = False) -> None:
+        """Writes a MATLAB/Octave ``.fis`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        write_fis(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fis(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fis`` file; ``output`` names the output to schedule with."""
+        return cls._from_file(read_fis(path), path, output)
+
+    def to_fll(self, path, overwrite: bool = False) -> None:
+        """Writes a fuzzylite ``.fll`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        write_fll(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fll(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fll`` file; ``output`` names the output to schedule with."""
+        return cls._from_file(read_fll(path), path, output)
+
+    @classmethod
+    def _from_file(cls, desc: dict, path, output: str | None) -> FuzzyGain:
+        return compile_from_file(cls, desc, path, output, (Term, FuzzyVariable, FuzzyRule))
 
     def evaluate(self, *inputs: float) -> float | None:
         """Crisp gain for one point of normalised inputs, or None when no rule fires."""
