@@ -19,14 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._checks import check_bounds
 from ._io.experiment_file import parts_from_text, read_parts, to_table, write_parts
 from ._model.fuzzy_spec import FuzzySpec
 from ._model.paper import PAPER_BOUNDS
 from ._model.pso_settings import PsoSettings
 from ._model.scenario import Scenario
 from ._native import _core
+from ._simulation import SCHEDULE_INPUTS
 from ._tune.optimize import optimize
-from .errors import ConfigError
+from .errors import ConfigError, ShapeError
 
 __all__ = ["PsoSettings", "Experiment", "load_experiment"]
 
@@ -40,6 +42,12 @@ class SpecCost:
     releases the interpreter lock, so threads run in parallel). Picklable."""
 
     def __init__(self, scenario: Scenario, spec: FuzzySpec, workers: int | None = None):
+        if len(spec.inputs) != SCHEDULE_INPUTS:
+            raise ShapeError(
+                f"fuzzy.inputs: the gain schedule feeds {SCHEDULE_INPUTS} inputs (e_n, de_n), "
+                f"the [fuzzy] system has {len(spec.inputs)}",
+                field="fuzzy.inputs",
+            )
         self.scenario, self.spec, self.workers = scenario, spec, workers
 
     def _one(self, row: np.ndarray) -> float:
@@ -121,8 +129,12 @@ class Experiment:
             )
         kw = (self.pso or PsoSettings()).kwargs()
         kw.update(overrides)
-        box = np.asarray(kw["bounds"], dtype=float)
-        inside = np.all(box[:, 0] >= PAPER_BOUNDS[:, 0]) and np.all(box[:, 1] <= PAPER_BOUNDS[:, 1])
+        box = check_bounds(kw["bounds"])
+        inside = (
+            box.shape == PAPER_BOUNDS.shape
+            and bool(np.all(box[:, 0] >= PAPER_BOUNDS[:, 0]))
+            and bool(np.all(box[:, 1] <= PAPER_BOUNDS[:, 1]))
+        )
         if spec.is_paper and inside:
             return optimize(self.scenario, **kw)
         workers = kw.pop("workers", None)

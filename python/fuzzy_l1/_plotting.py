@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import real_array
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.paper import PAPER_OUTPUT_UNIVERSE, PAPER_TERMS, paper_output_mfs
 from .errors import ConfigError, ShapeError
@@ -147,8 +148,8 @@ def _default_gain(gain):
     if isinstance(gain, FuzzyGain):
         return gain
     if isinstance(gain, dict) and "x" in gain:  # an OptimizeResult
-        return FuzzyGain.paper(np.asarray(gain["x"], dtype=float))
-    return FuzzyGain.paper(np.asarray(gain, dtype=float))
+        return FuzzyGain.paper(real_array(gain["x"], "gain"))
+    return FuzzyGain.paper(real_array(gain, "gain"))
 
 
 def plot_input_mfs(gain=None):
@@ -183,7 +184,7 @@ def _as_output_terms(obj):
         return terms, obj.output.universe
     if isinstance(obj, dict):  # an OptimizeResult: prefer its stored MFs
         obj = obj["output_mfs"] if obj.get("output_mfs") is not None else obj["x"]
-    arr = np.asarray(obj, dtype=float)
+    arr = real_array(obj, "params")
     if arr.shape == (9,):
         arr = paper_output_mfs(arr)
     if arr.ndim != 2 or arr.shape[1] != 3:

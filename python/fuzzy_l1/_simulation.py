@@ -12,13 +12,18 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import real_array
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
 from ._native import _core
 from ._plotting import plot_response
 from .errors import ConfigError, OutOfRangeError, ShapeError
 
-__all__ = ["SimResult", "simulate", "cost_batch", "resolve_gain"]
+__all__ = ["SCHEDULE_INPUTS", "SimResult", "simulate", "cost_batch", "resolve_gain"]
+
+#: Inputs of a gain schedule's fuzzy system: the normalised ``e_n`` and ``ė_n``
+#: (docs/MODEL.md §3), in this order.
+SCHEDULE_INPUTS = 2
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,10 +78,26 @@ class SimResult:
         return plot_response([self], **kwargs)
 
 
+def check_schedule_gain(gain: FuzzyGain, field: str = "gain") -> FuzzyGain:
+    """``gain`` if it can schedule ``k``: the schedule feeds it exactly the two signals
+    ``(e_n, ė_n)``, so a system with another number of inputs is a :class:`ShapeError`
+    (it would otherwise run as the fixed gain, no rule ever firing)."""
+    if gain.n_inputs != SCHEDULE_INPUTS:
+        raise ShapeError(
+            f"{field}: the gain schedule feeds {SCHEDULE_INPUTS} inputs (e_n, de_n) to the "
+            f"fuzzy system, which has {gain.n_inputs}",
+            field=field,
+        )
+    return gain
+
+
 def resolve_gain(gain) -> FuzzyGain | None:
-    """``None`` (fixed gain), a :class:`FuzzyGain`, or 9 paper output-MF parameters."""
-    if gain is None or isinstance(gain, FuzzyGain):
-        return gain
+    """``None`` (fixed gain), a two-input :class:`FuzzyGain`, or 9 paper output-MF
+    parameters."""
+    if gain is None:
+        return None
+    if isinstance(gain, FuzzyGain):
+        return check_schedule_gain(gain)
     if isinstance(gain, (str, bytes, dict)):
         raise ConfigError(
             "gain: expected None, a FuzzyGain or 9 output-MF parameters", field="gain"
@@ -140,7 +161,7 @@ def cost_batch(scenario: Scenario, params, *, workers: int | None = None) -> np.
     ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``."""
     scenario = _check_scenario(scenario)
     workers = _check_workers(workers)
-    arr = np.asarray(params, dtype=float)
+    arr = real_array(params, "params")
     if arr.ndim != 2 or arr.shape[1] != 9:
         raise ShapeError(f"params: expected shape (n, 9), got {arr.shape}", field="params")
     return np.asarray(_core.cost_batch(scenario.model, np.ascontiguousarray(arr), workers))

@@ -17,6 +17,8 @@ __all__ = [
     "DesignError",
     "CheckpointError",
     "ScenarioFileError",
+    "OutputError",
+    "InputFileError",
 ]
 
 
@@ -55,6 +57,18 @@ class DesignError(ConfigError):
 
 class CheckpointError(FuzzyL1Error, ValueError):
     """A checkpoint file is corrupt or does not match the requested run."""
+
+
+class OutputError(ConfigError):
+    """An output path cannot be written safely: its folder is missing or not writable, a
+    folder, link or special file is in the way, or the file there was not written by
+    fuzzy_l1 (it is never replaced). Nothing was written."""
+
+
+class InputFileError(ConfigError):
+    """A data file cannot be read: missing, not a regular file, over the size limit, not
+    UTF-8, not valid JSON or CSV, nested too deeply, or of the wrong layout. ``field``
+    names the argument the file came from."""
 
 
 class ScenarioFileError(ConfigError):

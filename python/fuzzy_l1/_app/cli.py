@@ -30,11 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import check_output_dir, check_output_file
+from .._io.experiment_file import check_experiment_path
 from .._native import _core
-from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
+from .._presets import paper_scenario
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from ..errors import FuzzyL1Error
+from .._tune.result import check_result_path
+from ..errors import FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .reproduce import reproduce
 
@@ -140,15 +143,6 @@ def _scenario(args):
     return dataclasses.replace(sc, **changes) if changes else sc
 
 
-def _gain(spec: str):
-    if spec == "fixed":
-        return None
-    if spec == "fuzzy":
-        return np.asarray(PAPER_REFERENCE_PARAMS)
-    data = json.loads(Path(spec).read_text())
-    return np.asarray(data["x"], dtype=float)
-
-
 def _fmt(v) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
@@ -170,11 +164,13 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
+    if args.plot:
+        check_output_file(args.plot, _usage("--plot"))
     sc = _scenario(args)
     if args.scenario is not None:
         res = simulate(sc, gain_of(args.gain, experiment_of(args)))
     else:
-        res = simulate(sc, _gain(args.gain))
+        res = simulate(sc, gain_of(args.gain))
     report = {
         "scenario": sc.name,
         "gain": res.label,
@@ -195,7 +191,29 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _usage(option: str):
+    """The error factory for a command-line option (an :class:`OutputError` naming it)."""
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"{option}: {message}", option.lstrip("-"))
+
+    return error
+
+
+def _check_out(args) -> tuple[Path, Path, Path]:
+    """``--out`` checked before any work: a folder (or creatable), whose result.json and
+    tuned.toml, if there, were written by fuzzy_l1. Returns the folder and the two paths."""
+    out = check_output_dir(args.out, _usage("--out"))
+    path, tuned = out / "result.json", out / "tuned.toml"
+    if out.is_dir():
+        check_result_path(path)
+        if args.scenario is not None:
+            check_experiment_path(tuned)
+    return out, path, tuned
+
+
 def _cmd_optimize(args) -> int:
+    out, path, tuned = _check_out(args)
     sc = _scenario(args)
     executor = None
     if args.scheduler:
@@ -220,12 +238,10 @@ def _cmd_optimize(args) -> int:
             rng=0 if args.seed is None else args.seed,
             **common,
         )
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / "result.json"
+    out.mkdir(parents=True, exist_ok=True)
     res["versions"] = _versions()
     res.to_json(path)
     if args.scenario is not None:
-        tuned = args.out / "tuned.toml"
         exp.with_params(res.x).to_toml(tuned)
         print(f"wrote {tuned} (the experiment with the tuned output MFs)")
     fixed = simulate(sc)
@@ -263,8 +279,20 @@ def _versions() -> dict:
     }
 
 
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split("\n")).strip()
+    return text or type(exc).__name__
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the process exit status."""
+    """Entry point; returns the process exit status.
+
+    Exit status: 0 done; 2 a usage error, i.e. the command line or an input it names is
+    wrong (argparse's own errors, and every :class:`~fuzzy_l1.errors.FuzzyL1Error`:
+    a bad option value, scenario file, checkpoint or output path); 1 a failure of the
+    run itself (an ``OSError`` such as a full disk, or ``MemoryError``); 130 Ctrl-C.
+    Errors are one line on stderr, ``fuzzy-l1: error: ...``, never a traceback.
+    """
     args = build_parser().parse_args(argv)
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
@@ -272,8 +300,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:
-        print(f"fuzzy-l1: error: {exc}", file=sys.stderr)
+        print(f"fuzzy-l1: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"fuzzy-l1: error:{where} {exc.strerror or _one_line(exc)}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("fuzzy-l1: error: out of memory", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("fuzzy-l1: interrupted", file=sys.stderr)
         return 130

@@ -9,19 +9,18 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
-import shutil
 from pathlib import Path
 
-import numpy as np
-
+from .._checks import real_array
 from .._experiment import load_experiment
+from .._files import atomic_write, check_output_dir, check_output_file, read_json
+from .._limits import MAX_DATA_FILE_BYTES
 from .._model.expressions import rate
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.fuzzy_spec import FuzzySpec
 from .._model.scenario import Integrator
 from .._presets import paper_case_path
-from ..errors import ConfigError
+from ..errors import ConfigError, FuzzyL1Error, InputFileError, OutputError
 
 __all__ = ["experiment_of", "gain_of", "show_file", "cmd_init", "pso_overrides"]
 
@@ -51,18 +50,27 @@ def gain_of(spec: str, exp=None):
         return None
     if spec == "fuzzy":
         return FuzzyGain.paper() if fuzzy is None else fuzzy.gain()
+
+    def error(message: str) -> InputFileError:
+        return InputFileError(f"--gain: {message}", field="gain")
+
+    data = read_json(_result_path(spec), MAX_DATA_FILE_BYTES, error)
+    if not isinstance(data, dict) or "x" not in data:
+        raise error(f"{spec}: not a result.json with 'x'")
+    try:
+        x = real_array(data["x"], "gain", 1)
+    except FuzzyL1Error as exc:
+        raise error(f"{spec}: not a result.json with 'x' ({exc})") from None
+    return (fuzzy or FuzzySpec.paper()).gain(x)
+
+
+def _result_path(spec: str) -> Path:
     path = Path(spec)
-    if not path.is_file():
+    if not (path.exists() or path.is_symlink()):
         raise ConfigError(
             f"--gain: {spec!r} is not fixed, fuzzy or an existing result.json", field="gain"
         )
-    try:
-        x = np.asarray(json.loads(path.read_text(encoding="utf-8"))["x"], dtype=float)
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ConfigError(
-            f"--gain: {spec}: not a result.json with 'x' ({exc})", field="gain"
-        ) from None
-    return (fuzzy or FuzzySpec.paper()).gain(x)
+    return path
 
 
 def pso_overrides(args) -> dict:
@@ -105,14 +113,20 @@ def show_file(exp) -> None:
 def cmd_init(args) -> int:
     """Writes the paper's three case files into ``args.dir`` (refuses to overwrite
     unless ``--force``)."""
-    out = Path(args.dir)
-    out.mkdir(parents=True, exist_ok=True)
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"init: {message}", field="dir")
+
+    out = check_output_dir(args.dir, error)
     targets = [(paper_case_path(c), out / f"paper_case{c}.toml") for c in (1, 2, 3)]
-    existing = [str(t) for _, t in targets if t.exists()]
+    existing = [str(t) for _, t in targets if t.exists() or t.is_symlink()]
     if existing and not args.force:
         raise ConfigError(f"init: {', '.join(existing)} exist (use --force)", field="dir")
+    out.mkdir(parents=True, exist_ok=True)
+    for _, dst in targets:
+        check_output_file(dst, error)  # even with --force: no links, folders or devices
     for src, dst in targets:
-        shutil.copyfile(src, dst)
+        atomic_write(dst, src.read_bytes())
         print(f"wrote {dst}")
     return 0
 

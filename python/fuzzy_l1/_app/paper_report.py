@@ -14,11 +14,16 @@ latter to judge tracking once the start-up transient (``e(0) = r(0) − y(0) = 1
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .._files import read_limited
+from .._limits import MAX_DATA_FILE_BYTES
+from ..errors import InputFileError
 
 __all__ = [
     "GAINS",
@@ -266,12 +271,20 @@ def write_csv(rows, path: str | Path) -> None:
 
 
 def read_csv(path: str | Path) -> list[dict[str, Any]]:
-    """Reads a file written by :func:`write_csv` back into typed rows."""
+    """Reads a file written by :func:`write_csv` back into typed rows (a regular file of
+    at most ``MAX_DATA_FILE_BYTES`` bytes; anything else an ``InputFileError``)."""
+
+    def error(message: str) -> InputFileError:
+        return InputFileError(f"metrics csv: {message}", field="path")
+
+    data = read_limited(path, MAX_DATA_FILE_BYTES, error)
     rows = []
-    with open(path, newline="", encoding="utf-8") as fh:
-        for raw in csv.DictReader(fh):
+    try:
+        for n, raw in enumerate(csv.DictReader(io.StringIO(data.decode("utf-8"), newline=""))):
             row: dict[str, Any] = {}
             for key, text in raw.items():
+                if not isinstance(key, str) or not isinstance(text, str):
+                    raise ValueError(f"row {n + 1} does not match the header")
                 if key in _STR_COLUMNS:
                     row[key] = text
                 elif key == "diverged":
@@ -281,6 +294,8 @@ def read_csv(path: str | Path) -> list[dict[str, Any]]:
                 else:
                     row[key] = None if text == "" else float(text)
             rows.append(row)
+    except (ValueError, csv.Error) as exc:  # UnicodeDecodeError is a ValueError
+        raise error(f"{str(path)!r}: {exc}") from None
     return rows
 
 

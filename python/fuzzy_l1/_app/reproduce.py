@@ -31,6 +31,8 @@ from typing import Any
 import numpy as np
 
 from .. import _plotting as plotting
+from .._checks import is_real_number
+from .._files import check_output_dir
 from .._jsonable import to_jsonable
 from .._native import _core
 from .._presets import (
@@ -42,7 +44,8 @@ from .._presets import (
 )
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from .._tune.result import OptimizeResult
+from .._tune.result import OptimizeResult, check_result_path
+from ..errors import InputFileError, OutputError
 from . import paper_report as pr
 
 __all__ = ["reproduce", "FIGURES", "DPI"]
@@ -93,6 +96,10 @@ def _say(progress: bool, msg: str) -> None:
         print(f"[reproduce] {msg}", file=sys.stderr, flush=True)
 
 
+def _output_error(message: str) -> OutputError:
+    return OutputError(f"out_dir: {message}", "out_dir")
+
+
 def _normalised(d: Any) -> Any:
     return json.loads(json.dumps(to_jsonable(d)))
 
@@ -107,7 +114,13 @@ def _tuning_scenario_of(res, default_t_end: float):
     case = int(name[-1]) if name.startswith("paper case ") and name[-1] in "123" else 1
     integrator = stored.get("integrator", {})
     kind = integrator.get("kind", "rk4") if isinstance(integrator, dict) else "rk4"
-    sc = paper_scenario(case, t_end=float(stored.get("t_end", default_t_end)), integrator=str(kind))
+    t_end = stored.get("t_end", default_t_end)
+    if not is_real_number(t_end) or not isinstance(kind, str):
+        raise InputFileError(
+            f"result: the stored scenario's t_end {t_end!r} or integrator {kind!r} is malformed",
+            "result",
+        )
+    sc = paper_scenario(case, t_end=float(t_end), integrator=kind)
     diffs = _differences(_normalised(stored), _normalised(sc.to_dict()))
     if diffs:
         return sc, (
@@ -350,8 +363,9 @@ def reproduce(
         ``runs["case3", "fixed"]``), ``elapsed`` (s).
     """
     start = time.perf_counter()
-    out = Path(out_dir)
+    out = check_output_dir(out_dir, _output_error)
     out.mkdir(parents=True, exist_ok=True)
+    check_result_path(out / "result.json")  # before the PSO: never replace a stranger's file
     plan = _QUICK if quick else _FULL
 
     res, tune_sc, source, warning = _tune(out, plan, from_result, seed, workers, progress)

@@ -6,18 +6,26 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import tomllib
 from pathlib import Path
 
+from .._files import atomic_write, check_output_file, head_bytes
 from .._model.fuzzy_spec import FuzzySpec
 from .._model.pso_settings import PsoSettings
 from .._model.scenario import Scenario, register_file_format
-from ..errors import FuzzyL1Error, ScenarioFileError
+from ..errors import FuzzyL1Error, OutputError, ScenarioFileError
 from .fuzzy_tables import SECTION_NOTES, fuzzy_from_table, fuzzy_to_table
 from .scenario_file import scenario_from_table, scenario_to_table, with_file
-from .toml import Table, dumps, read
+from .toml import Table, dumps, loads, read
 
-__all__ = ["HEADER", "Parts", "parts_from_text", "read_parts", "write_parts"]
+__all__ = [
+    "HEADER",
+    "Parts",
+    "check_experiment_path",
+    "is_experiment_file",
+    "parts_from_text",
+    "read_parts",
+    "write_parts",
+]
 
 #: ``(scenario, fuzzy spec or None, PSO settings or None)``: what one file holds.
 Parts = tuple[Scenario, FuzzySpec | None, PsoSettings | None]
@@ -37,11 +45,9 @@ def read_parts(path: str | os.PathLike[str]) -> Parts:
 
 def parts_from_text(text: str, base: str | os.PathLike[str] = ".", name: str = "<text>") -> Parts:
     """Reads an experiment from TOML text (``base`` resolves relative CSV paths)."""
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioFileError(f"{name}: invalid TOML: {exc}", path=name) from None
-    return _from_doc(doc, name, Path(base))
+    if not isinstance(text, str):
+        raise ScenarioFileError(f"{name}: expected TOML text (a str)", path=name)
+    return _from_doc(loads(text, name), name, Path(base))
 
 
 def to_table(scenario: Scenario, fuzzy: FuzzySpec | None, pso: PsoSettings | None) -> dict:
@@ -60,12 +66,34 @@ def write_parts(
     pso: PsoSettings | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> str:
-    """The TOML text of an experiment; written to ``path`` when given. Reading it back
-    gives equal parts."""
+    """The TOML text of an experiment; written to ``path`` (atomically) when given.
+    Reading it back gives equal parts. An existing file at ``path`` is replaced only if
+    it is an experiment file written by fuzzy_l1 (it starts with the format header);
+    anything else is an :class:`~fuzzy_l1.errors.OutputError` and is left untouched."""
+    target = None if path is None else check_experiment_path(path)
     text = dumps(to_table(scenario, fuzzy, pso), header=HEADER, comments=SECTION_NOTES)
-    if path is not None:
-        Path(path).write_text(text, encoding="utf-8")
+    if target is not None:
+        atomic_write(target, text.encode("utf-8"))
     return text
+
+
+#: How every experiment file this library writes begins.
+_MAGIC = ("# " + HEADER.splitlines()[0]).encode("utf-8")
+
+
+def is_experiment_file(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is a regular file that begins with the experiment header."""
+    return head_bytes(path, len(_MAGIC)) == _MAGIC
+
+
+def check_experiment_path(path: str | os.PathLike[str]) -> Path:
+    """Refuse, before any work, an experiment-file path that cannot be written or that
+    holds something other than an experiment file written by fuzzy_l1."""
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"path: {message}", "path")
+
+    return check_output_file(path, error, is_experiment_file, "fuzzy_l1 experiment file")
 
 
 def _pso_table(p: PsoSettings) -> dict:

@@ -17,9 +17,11 @@ from typing import Any
 
 import tomlkit
 
+from .._files import check_nesting, read_limited
+from .._limits import MAX_NESTING, MAX_TEXT_FILE_BYTES
 from ..errors import ScenarioFileError
 
-__all__ = ["dumps", "read", "Table"]
+__all__ = ["dumps", "loads", "read", "Table"]
 
 #: Longest one-dimensional array kept on one line.
 _PER_LINE = 10
@@ -93,17 +95,34 @@ def dumps(doc: dict, *, header: str = "", comments: dict[str, str] | None = None
 
 def read(path: str | Path) -> dict:
     """Parses a TOML file; syntax errors become :class:`ScenarioFileError` with the line
-    and column."""
+    and column. The file must be a regular file (not a FIFO or a device) of at most
+    ``MAX_TEXT_FILE_BYTES`` bytes, checked before it is read."""
     p = str(path)
+    data = read_limited(path, MAX_TEXT_FILE_BYTES, lambda m: ScenarioFileError(m, path=p))
     try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioFileError(f"{p}: invalid TOML: {exc}", path=p) from None
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ScenarioFileError(f"{p}: not UTF-8 text: {exc}", path=p) from None
-    except OSError as exc:
-        raise ScenarioFileError(f"{p}: cannot read: {exc.strerror}", path=p) from None
+    return loads(text, p)
+
+
+def loads(text: str, name: str) -> dict:
+    """Parses TOML text named ``name`` (in messages): at most ``MAX_TEXT_FILE_BYTES``
+    characters, arrays and tables nested at most ``MAX_NESTING`` deep."""
+    if len(text) > MAX_TEXT_FILE_BYTES:
+        raise ScenarioFileError(
+            f"{name}: {len(text)} characters, over the limit of {MAX_TEXT_FILE_BYTES}", path=name
+        )
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioFileError(f"{name}: invalid TOML: {exc}", path=name) from None
+    except RecursionError:
+        raise ScenarioFileError(
+            f"{name}: nested deeper than the limit of {MAX_NESTING} levels", path=name
+        ) from None
+    check_nesting(doc, lambda m: ScenarioFileError(f"{name}: {m}", path=name))
+    return doc
 
 
 class Table:

@@ -7,7 +7,10 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import real_array
+from .._limits import MAX_EVAL_POINTS
 from .._native import _core
+from ..errors import OutOfRangeError, ShapeError
 
 __all__ = ["evaluate", "rate"]
 
@@ -27,18 +30,30 @@ def evaluate(
     ``x`` has shape ``(..., n)`` (``n`` = plant order; ``xi`` beyond it is an error);
     ``z``, ``t``, ``u`` broadcast against ``x[..., 0]``. Returns the broadcast shape.
     Division by zero and the like give inf/NaN, as in the simulator."""
-    xa = np.zeros((1, 0)) if x is None else np.asarray(x, dtype=float)
+    xa = np.zeros((1, 0)) if x is None else real_array(x, "x")
     if xa.ndim == 0:
         xa = xa.reshape(1)
     n = xa.shape[-1]
-    shape = np.broadcast_shapes(xa.shape[:-1], np.shape(z), np.shape(t), np.shape(u))
-    rows = int(np.prod(shape, dtype=int))
+    za, ta, ua = real_array(z, "z"), real_array(t, "t"), real_array(u, "u")
+    try:
+        shape = np.broadcast_shapes(xa.shape[:-1], za.shape, ta.shape, ua.shape)
+    except ValueError:
+        raise ShapeError(
+            f"x, z, t, u: shapes {xa.shape[:-1]}, {za.shape}, {ta.shape}, {ua.shape} "
+            "do not broadcast",
+            field="x",
+        ) from None
+    rows = int(np.prod(shape, dtype=np.int64))
+    if rows * max(n, 1) > MAX_EVAL_POINTS:
+        raise OutOfRangeError(
+            f"x, z, t, u: {rows} points is over the limit of {MAX_EVAL_POINTS}", field="x"
+        )
     xb = np.ascontiguousarray(np.broadcast_to(xa, (*shape, n)).reshape(rows, n))
 
-    def col(v):
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), shape).ravel())
+    def col(v: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(np.broadcast_to(v, shape).ravel())
 
-    out = _core.expr_eval(source, context, xb, col(z), col(t), col(u), field)
+    out = _core.expr_eval(source, context, xb, col(za), col(ta), col(ua), field)
     return np.asarray(out).reshape(shape)
 
 

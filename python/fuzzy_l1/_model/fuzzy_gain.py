@@ -9,8 +9,10 @@ from typing import Literal
 
 import numpy as np
 
+from .._checks import check_int, number, real_array
+from .._limits import MAX_EVAL_POINTS, MAX_SURFACE_N
 from .._native import _core
-from ..errors import ConfigError, ShapeError
+from ..errors import ConfigError, OutOfRangeError, ShapeError
 from .paper import (
     PAPER_INPUT_TERMS,
     PAPER_INPUT_UNIVERSE,
@@ -45,7 +47,8 @@ class Term:
                 f"term {self.label!r}: kind {self.kind!r} is not one of {', '.join(TERM_KINDS)}",
                 field=f"fuzzy.{self.label}",
             )
-        params = tuple(float(v) for v in np.ravel(np.asarray(self.params, dtype=float)))
+        field = f"fuzzy.{self.label}"
+        params = tuple(float(v) for v in np.ravel(real_array(self.params, field)))
         if len(params) != _PARAMS[self.kind]:
             raise ShapeError(
                 f"term {self.label!r}: a {self.kind} needs {_PARAMS[self.kind]} parameters, "
@@ -64,7 +67,9 @@ class FuzzyVariable:
     terms: tuple
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
+        # Numbers only; the core checks there are two, ordered (naming the input).
+        universe = real_array(self.universe, f"{self.name}.universe", 1)
+        object.__setattr__(self, "universe", tuple(float(v) for v in universe))
         object.__setattr__(self, "terms", tuple(self.terms))
         if not all(isinstance(t, Term) for t in self.terms):
             raise ConfigError(f"{self.name}.terms: expected Term objects", field=self.name)
@@ -99,6 +104,9 @@ class FuzzyRule:
     antecedents: tuple
     consequent: str
     weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "weight", number(self.weight, "fuzzy.rules.weight"))
 
 
 def table_rules(table, rows, cols) -> tuple[FuzzyRule, ...]:
@@ -143,7 +151,7 @@ class FuzzyGain:
             "implication": implication,
             "aggregation": aggregation,
             "defuzzifier": defuzzifier,
-            "resolution": int(resolution),
+            "resolution": check_int(resolution, "fuzzy.resolution", 2),
         }
         self.params: np.ndarray | None = None
         core_rules = [
@@ -192,7 +200,7 @@ class FuzzyGain:
         """The paper's controller (docs/MODEL.md §3–4) with the 9 output-MF parameters ``params``
         (default: the hand-picked reference set). Raises if outside ``PAPER_BOUNDS``."""
         p = PAPER_REFERENCE_PARAMS if params is None else params
-        arr = np.asarray(p, dtype=float)
+        arr = real_array(p, "params")
         if arr.shape != (9,):
             raise ShapeError(
                 f"params: expected 9 output-MF parameters, got shape {arr.shape}",
@@ -223,23 +231,47 @@ class FuzzyGain:
         gain.params.setflags(write=False)
         return gain
 
+    @property
+    def n_inputs(self) -> int:
+        """Number of inputs of the system."""
+        return len(self.inputs)
+
     def evaluate(self, *inputs: float) -> float | None:
         """Crisp gain for one point of normalised inputs, or None when no rule fires."""
-        return self.system.evaluate([float(v) for v in inputs])
+        if len(inputs) != self.n_inputs:
+            raise ShapeError(
+                f"inputs: expected {self.n_inputs} values, got {len(inputs)}", field="inputs"
+            )
+        return self.system.evaluate([number(v, f"inputs[{i}]") for i, v in enumerate(inputs)])
 
     def evaluate_many(self, points) -> np.ndarray:
-        """Gains for each row of ``points`` (shape ``(m, n_inputs)``); NaN where no rule
-        fires."""
-        arr = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=float)))
+        """Gains for each row of ``points`` (shape ``(m, n_inputs)``, ``m`` at most
+        ``MAX_EVAL_POINTS``); NaN where no rule fires."""
+        size = int(np.size(points)) if isinstance(points, np.ndarray) else None
+        if size is not None and size > MAX_EVAL_POINTS * max(self.n_inputs, 1):
+            raise OutOfRangeError(
+                f"points: {size} numbers is over the limit of {MAX_EVAL_POINTS} points",
+                field="points",
+            )
+        arr = np.ascontiguousarray(np.atleast_2d(real_array(points, "points")))
+        if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
+            raise ShapeError(
+                f"points: expected shape (m, {self.n_inputs}), got {arr.shape}", field="points"
+            )
+        if arr.shape[0] > MAX_EVAL_POINTS:
+            raise OutOfRangeError(
+                f"points: {arr.shape[0]} rows is over the limit of {MAX_EVAL_POINTS}",
+                field="points",
+            )
         return np.asarray(self.system.evaluate_many(arr))
 
     def surface(self, n: int = 101) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Control surface of a two-input system on an ``n × n`` grid over the input
-        universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``)."""
+        universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``);
+        ``2 <= n <= MAX_SURFACE_N``."""
         if len(self.inputs) != 2:
             raise ConfigError("surface: needs a two-input system", field="inputs")
-        if n < 2:
-            raise ConfigError("surface: n must be >= 2", field="n")
+        n = check_int(n, "n", 2, MAX_SURFACE_N)
         a = np.linspace(*self.inputs[0].universe, n)
         b = np.linspace(*self.inputs[1].universe, n)
         x0, x1 = np.meshgrid(a, b)

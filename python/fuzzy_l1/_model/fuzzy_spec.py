@@ -11,9 +11,11 @@ bit-for-bit with ``cost_batch``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
+from .._checks import real_array
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term, table_rules
@@ -38,7 +40,7 @@ _OPERATORS = {k: v for k, v in PAPER_OPERATORS.items() if k != "resolution"}
 def paper_family_triangles(params) -> np.ndarray:
     """The five output triangles (rows Z, VS, S, L, VL) of docs/MODEL.md §4 from the 9 parameters,
     without the bounds check of :func:`fuzzy_l1.paper_output_mfs`. Shape (5, 3)."""
-    p = np.asarray(params, dtype=float)
+    p = real_array(params, "fuzzy.output.params")
     if p.shape != (9,):
         raise ShapeError(f"fuzzy.output.params: expected 9 numbers, got shape {p.shape}",
                          field="fuzzy.output.params")  # fmt: skip
@@ -55,10 +57,11 @@ class PaperOutput:
     params: tuple = _PAPER_PARAMS
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
-        tri = paper_family_triangles(self.params)
-        object.__setattr__(self, "params", tuple(float(v) for v in np.asarray(self.params)))
-        del tri
+        universe = real_array(self.universe, "fuzzy.output.universe", 1)
+        object.__setattr__(self, "universe", tuple(float(v) for v in universe))
+        paper_family_triangles(self.params)  # checks the shape and the numbers
+        params = real_array(self.params, "fuzzy.output.params")
+        object.__setattr__(self, "params", tuple(float(v) for v in params))
 
     def variable(self, params=None) -> FuzzyVariable:
         tri = paper_family_triangles(self.params if params is None else params)
@@ -117,7 +120,7 @@ class FuzzySpec:
     @classmethod
     def paper(cls, params=None) -> FuzzySpec:
         """The paper's controller (docs/MODEL.md §3–4), its table in the printed order (VL … Z)."""
-        p = _PAPER_PARAMS if params is None else tuple(float(v) for v in params)
+        p = _PAPER_PARAMS if params is None else _params(params)
         return cls(
             inputs=_paper_inputs(),
             output=PaperOutput(params=p),
@@ -203,7 +206,7 @@ class FuzzySpec:
             raise ConfigError(
                 "fuzzy.output: explicit terms have no parameters to set", field="fuzzy.output"
             )
-        return replace(self, output=replace(self.output, params=tuple(float(v) for v in params)))
+        return replace(self, output=replace(self.output, params=_params(params)))
 
     def gain(self, params=None) -> FuzzyGain:
         """The compiled :class:`FuzzyGain` (with output parameters ``params`` if given)."""
@@ -211,7 +214,7 @@ class FuzzySpec:
             p = self.output.params if params is None else params
             if self.is_paper:
                 try:
-                    return FuzzyGain.paper(np.asarray(p, dtype=float))
+                    return FuzzyGain.paper(real_array(p, "fuzzy.output.params"))
                 except ConfigError:
                     pass  # outside the paper box: the general engine decides
             output = self.output.variable(p)
@@ -227,6 +230,11 @@ class FuzzySpec:
             defuzzifier=self.defuzzifier,
             resolution=self.resolution,
         )
+
+
+def _params(params: Any) -> tuple[float, ...]:
+    """Output parameters as floats (real numbers only, one dimension)."""
+    return tuple(float(v) for v in real_array(params, "fuzzy.output.params", 1))
 
 
 def _rule_key(r: FuzzyRule):

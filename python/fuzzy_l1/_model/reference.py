@@ -23,15 +23,18 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import os
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from .._checks import number
+from .._checks import number, real_array
+from .._files import read_limited
+from .._limits import MAX_DATA_FILE_BYTES, MAX_NESTING
 from .._native import _core
-from ..errors import ConfigError, ShapeError
+from ..errors import ConfigError, InputFileError, OutOfRangeError
 
 __all__ = ["Reference", "REFERENCE_FIELDS"]
 
@@ -92,6 +95,11 @@ class Reference:
         if not isinstance(terms, (tuple, list)) or not all(isinstance(t, Reference) for t in terms):
             _fail("terms", "expected a sequence of Reference objects")
         object.__setattr__(self, "terms", tuple(terms))
+        # Sums nest; the depth is bounded so every pass over the tree stays shallow.
+        depth = 1 + max((t._depth for t in self.terms), default=0)
+        if depth > MAX_NESTING:
+            _fail("terms", f"sums nested deeper than the limit of {MAX_NESTING}", OutOfRangeError)
+        object.__setattr__(self, "_depth", depth)
         if self.kind == "sum" and not self.terms:
             _fail("terms", "a sum needs at least one term")
         for name in ("expr", "rate_expr"):
@@ -103,9 +111,7 @@ class Reference:
         for name in ("times", "values"):
             v = getattr(self, name)
             if v is not None:
-                arr = np.asarray(v, dtype=float) if _numeric(v) else None
-                if arr is None or arr.ndim != 1:
-                    _fail(name, "expected a 1-D array of numbers", ShapeError)
+                arr = real_array(v, f"reference.{name}", 1)
                 object.__setattr__(self, name, tuple(float(x) for x in arr))
         if self.kind == "sampled" and (self.times is None or self.values is None):
             _fail("times", "times and values are required when kind = 'sampled'")
@@ -137,7 +143,7 @@ class Reference:
 
     def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
         """``(r(t), ṙ(t))`` for an array of times (s), exactly as the simulator sees them."""
-        arr = np.ascontiguousarray(np.asarray(t, dtype=float))
+        arr = np.ascontiguousarray(real_array(t, "t"))
         r, dr = _core.reference_eval(self.to_core(), arr.ravel())
         return np.asarray(r).reshape(arr.shape), np.asarray(dr).reshape(arr.shape)
 
@@ -150,20 +156,26 @@ class Reference:
         return self.evaluate(t)[1]
 
 
-def _numeric(v: Any) -> bool:
-    try:
-        np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        return False
-    return True
-
-
 def read_csv_columns(
     path: str | os.PathLike[str], time_column: str | int = 0, value_column: str | int = 1
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """Two numeric columns of a CSV file; errors name the file, the row and the column."""
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    """Two numeric columns of a CSV file; errors name the file, the row and the column.
+    The file must be a regular file of at most ``MAX_DATA_FILE_BYTES`` bytes."""
+
+    def error(message: str) -> InputFileError:
+        return InputFileError(f"reference.file: {message}", field="reference.file")
+
+    data = read_limited(path, MAX_DATA_FILE_BYTES, error)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{str(path)!r} is not UTF-8 text: {exc}") from None
+    try:
+        rows = [
+            r for r in csv.reader(io.StringIO(text, newline="")) if r and any(c.strip() for c in r)
+        ]
+    except csv.Error as exc:
+        raise error(f"{str(path)!r} is not valid CSV: {exc}") from None
     if not rows:
         raise ConfigError(f"{path}: no rows", field="reference.file")
     header = None
@@ -180,7 +192,12 @@ def read_csv_columns(
                     field="reference.file",
                 )
             return header.index(col)
-        return int(col)
+        if isinstance(col, bool) or not isinstance(col, int) or col < 0:
+            raise ConfigError(
+                f"{path}: column for {what} must be a name or an index >= 0, got {col!r}",
+                field="reference.file",
+            )
+        return col
 
     it, iv = index(time_column, "the times"), index(value_column, "the values")
     times, values = [], []

@@ -21,7 +21,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .._checks import number
+from .._checks import is_real_number, number, real_array
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .reference import Reference
@@ -39,20 +39,24 @@ __all__ = [
 
 
 def _floats(value: Any, field_name: str, ndim: int) -> tuple:
-    """``value`` as nested tuples of floats with exactly ``ndim`` dimensions."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(
-            f"{field_name}: expected a {ndim}-D array of numbers ({exc})", field=field_name
-        ) from None
-    if arr.ndim != ndim:
-        raise ShapeError(
-            f"{field_name}: expected a {ndim}-D array, got shape {arr.shape}", field=field_name
-        )
+    """``value`` as nested tuples of floats with exactly ``ndim`` dimensions (real
+    numbers only: strings, bools and complex numbers are refused, not converted)."""
+    arr = real_array(value, field_name, ndim)
     if ndim == 1:
         return tuple(float(v) for v in arr)
     return tuple(tuple(float(v) for v in row) for row in arr)
+
+
+def _poles(value: Any) -> tuple[complex, ...]:
+    """``plant.poles`` as complex numbers; each must be a number (a string is refused)."""
+    items = list(np.atleast_1d(np.asarray(value, dtype=object)).ravel())
+    if np.ndim(value) > 1 or not all(
+        isinstance(p, (complex, np.complexfloating)) or is_real_number(p) for p in items
+    ):
+        raise ShapeError(
+            "plant.poles: expected a 1-D array of complex numbers", field="plant.poles"
+        )
+    return tuple(complex(p) for p in items)
 
 
 def _set(obj: Any, name: str, value: Any) -> None:
@@ -196,12 +200,7 @@ class Plant:
         if (self.poles is None) == (self.km is None):
             raise ConfigError("plant.poles: give exactly one of poles or km", field="plant.poles")
         if self.poles is not None:
-            try:
-                poles = tuple(complex(p) for p in np.atleast_1d(np.asarray(self.poles)))
-            except (TypeError, ValueError):
-                raise ShapeError(
-                    "plant.poles: expected a 1-D array of complex numbers", field="plant.poles"
-                ) from None
+            poles = _poles(self.poles)
             _set(self, "poles", poles)
         if self.km is not None:
             _set(self, "km", _floats(self.km, "plant.km", 1))

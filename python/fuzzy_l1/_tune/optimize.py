@@ -26,15 +26,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray, check_bounds, check_int, check_real
+from .._checks import FloatArray, check_bounds, check_int, check_real, real_array
 from .._jsonable import to_jsonable
+from .._limits import MAX_ITERS, MAX_PARTICLES
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import PAPER_BOUNDS, paper_output_mfs
 from .._presets import paper_scenario
 from ..errors import CheckpointError, ConfigError, ShapeError
-from .checkpoint import check_fingerprint, load_checkpoint, save_checkpoint
+from .checkpoint import (
+    check_checkpoint_path,
+    check_fingerprint,
+    load_checkpoint,
+    save_checkpoint,
+)
 from .evaluate import Objective, evaluator
-from .pso import ParticleSwarm
+from .pso import ParticleSwarm, check_swarm_size
 from .result import OptimizeResult
 
 __all__ = ["optimize"]
@@ -61,30 +67,63 @@ class _Run:
 
 
 def _restore(path: Path, fingerprint: dict[str, Any], n_particles: int, dims: int) -> _Run:
-    """Load a checkpoint written by :func:`optimize` for the run ``fingerprint`` describes."""
+    """Load a checkpoint written by :func:`optimize` for the run ``fingerprint`` describes;
+    anything inconsistent is a :class:`CheckpointError` (the file is left as it is)."""
     stored, payload = load_checkpoint(path)
     check_fingerprint(stored, fingerprint, str(path))
     try:
+        swarm = ParticleSwarm.from_state(payload["swarm"])
         run = _Run(
-            swarm=ParticleSwarm.from_state(payload["swarm"]),
-            history=list(payload["history"]),
-            nfev=int(payload["nfev"]),
-            stall=int(payload["stall"]),
-            elapsed=float(payload["elapsed"]),
-            population=np.array(payload["population"], dtype=np.float64),
-            population_costs=np.array(payload["population_costs"], dtype=np.float64),
+            swarm=swarm,
+            history=_history(payload["history"], swarm.iteration),
+            nfev=check_int(payload["nfev"], "nfev", 0),
+            stall=check_int(payload["stall"], "stall", 0),
+            elapsed=check_real(payload["elapsed"], "elapsed", low=0.0),
+            population=_inside(payload["population"], "population", swarm, (n_particles, dims)),
+            population_costs=_finite(payload["population_costs"], (n_particles,)),
         )
-        assert run.population is not None and run.population_costs is not None
         if (
-            len(run.history) != run.swarm.iteration
-            or run.swarm.iteration < 1
-            or run.population.shape != (n_particles, dims)
-            or run.population_costs.shape != (n_particles,)
+            swarm.iteration < 1
+            or swarm.n_particles != n_particles
+            or swarm.dims != dims
+            or swarm.bounds.tolist() != fingerprint["bounds"]
+            or run.nfev != swarm.iteration * n_particles
         ):
-            raise ValueError("history/population do not match the swarm state")
-    except (KeyError, TypeError, ValueError) as exc:  # ConfigError is a ValueError
+            raise ValueError("the swarm state does not match the run's settings")
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:  # ConfigError too
         raise CheckpointError(f"checkpoint {str(path)!r} is corrupt: {exc}", "checkpoint") from exc
     return run
+
+
+_HISTORY_KEYS = {"generation", "best", "mean", "worst", "inertia", "elapsed"}
+
+
+def _history(raw: Any, iteration: int) -> list[dict[str, Any]]:
+    """The stored per-generation records: one per generation, numbered from 1."""
+    if not isinstance(raw, list) or len(raw) != iteration:
+        raise ValueError("history does not match the swarm state")
+    for i, h in enumerate(raw):
+        if not isinstance(h, dict) or set(h) != _HISTORY_KEYS or h["generation"] != i + 1:
+            raise ValueError(f"history[{i}] is malformed")
+        for key in _HISTORY_KEYS - {"generation"}:
+            check_real(h[key], f"history[{i}].{key}")
+    return list(raw)
+
+
+def _inside(raw: Any, field: str, swarm: ParticleSwarm, shape: tuple[int, ...]) -> FloatArray:
+    a = np.array(real_array(raw, field), dtype=np.float64)
+    if a.shape != shape:
+        raise ValueError(f"{field} has shape {a.shape}, expected {shape}")
+    if not (np.all(np.isfinite(a)) and np.all(a >= swarm.lb) and np.all(a <= swarm.ub)):
+        raise ValueError(f"{field} is not finite and inside the bounds")
+    return a
+
+
+def _finite(raw: Any, shape: tuple[int, ...]) -> FloatArray:
+    a = np.array(real_array(raw, "population_costs"), dtype=np.float64)
+    if a.shape != shape or not np.all(np.isfinite(a)):
+        raise ValueError(f"population_costs must be {shape} finite numbers")
+    return a
 
 
 def _identity(obj: Any) -> Any:
@@ -393,7 +432,8 @@ def optimize(
         pass ``paper_scenario(1)`` for the RK4 reference). Ignored when ``objective`` is
         given.
     n_particles, iters
-        Population ``N >= 2`` and number of generations ``>= 1`` (total, counting
+        Population ``2 <= N <= MAX_PARTICLES`` (100 000; also ``N * D <= 10**7``) and
+        number of generations ``1 <= iters <= MAX_ITERS`` (100 000; total, counting
         generations restored from a checkpoint).
     rng
         Int seed, :class:`numpy.random.Generator` (advanced in place) or ``None``.
@@ -415,9 +455,12 @@ def optimize(
         After every generation the full state is written atomically to ``checkpoint``.
         With ``resume=True`` an existing checkpoint is continued (bit-identically to an
         uninterrupted run) up to ``iters`` generations; a missing file starts afresh;
-        a checkpoint from different settings raises
-        :class:`~fuzzy_l1.errors.CheckpointError`. Without ``resume`` the file is
-        overwritten.
+        a checkpoint from different settings, or one whose checksum or content is
+        wrong, raises :class:`~fuzzy_l1.errors.CheckpointError`. Without ``resume`` a
+        checkpoint at ``checkpoint`` is overwritten. Before any work the path is checked:
+        its folder must exist and be writable, and a file there must be a regular file
+        written as a fuzzy_l1 checkpoint (a folder, a symbolic link, a device, a FIFO or
+        any other file is refused with ``CheckpointError`` and left untouched).
     max_stall, ftol
         Stop after ``max_stall`` consecutive generations whose improvement of the best
         cost is not more than ``ftol * |best|`` (``ftol >= 0``; 0: any improvement counts).
@@ -454,8 +497,8 @@ def optimize(
     """
     # Validation first (before any work, so a typo fails fast), then the run.
     job = _Job(
-        n_particles=check_int(n_particles, "n_particles", 2),
-        iters=check_int(iters, "iters", 1),
+        n_particles=check_int(n_particles, "n_particles", 2, MAX_PARTICLES),
+        iters=check_int(iters, "iters", 1, MAX_ITERS),
         workers=_opt_int(workers, "workers", 1),
         chunk_size=_opt_int(chunk_size, "chunk_size", 1),
         max_stall=_opt_int(max_stall, "max_stall", 1),
@@ -472,8 +515,11 @@ def optimize(
         progress=progress,
     )
     _check_hooks(callback, executor, resume, checkpoint, rng)
-    job.checkpoint = None if checkpoint is None else Path(checkpoint)
+    # The checkpoint path is checked before any work: a typo, a folder, a device or a
+    # file that is not a checkpoint fails now, not after the first generation.
+    job.checkpoint = None if checkpoint is None else check_checkpoint_path(checkpoint)
     _set_problem(job, scenario, objective, bounds)
+    check_swarm_size(job.n_particles, int(job.box.shape[0]))
     fingerprint, settings = _fingerprint(job), _settings(job)
     run = _start(job, fingerprint)
     evaluate = evaluator(

@@ -28,14 +28,28 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray, check_bounds, check_int, check_real
+from .._checks import FloatArray, check_bounds, check_int, check_real, real_array
 from .._jsonable import from_tagged, to_jsonable
+from .._limits import MAX_PARTICLES, MAX_SWARM_SIZE
 from ..errors import ConfigError, NonFiniteError, OutOfRangeError, ShapeError
 
 __all__ = ["STATE_VERSION", "ParticleSwarm"]
 
 #: Version of the dict layout produced by :attr:`ParticleSwarm.state`.
 STATE_VERSION = 1
+
+#: The bit generators a stored state may name (numpy's own).
+_BIT_GENERATORS = ("PCG64", "PCG64DXSM", "MT19937", "Philox", "SFC64")
+
+
+def check_swarm_size(n_particles: int, dims: int, field: str = "n_particles") -> None:
+    """Refuse a swarm of more than ``MAX_SWARM_SIZE`` numbers per position array."""
+    if n_particles * dims > MAX_SWARM_SIZE:
+        raise OutOfRangeError(
+            f"{field}: {n_particles} particles x {dims} dimensions is over the limit of "
+            f"{MAX_SWARM_SIZE} numbers per swarm array",
+            field,
+        )
 
 
 def make_rng(rng: int | np.random.Generator | None, field: str = "rng") -> np.random.Generator:
@@ -98,7 +112,8 @@ class ParticleSwarm:
         rng: int | np.random.Generator | None = None,
     ) -> None:
         self._bounds = check_bounds(bounds)
-        self.n_particles = check_int(n_particles, "n_particles", 2)
+        self.n_particles = check_int(n_particles, "n_particles", 2, MAX_PARTICLES)
+        check_swarm_size(self.n_particles, self.dims)
         self.w0 = check_real(w0, "w0", low=0.0)
         self.inertia_decay = check_real(
             inertia_decay, "inertia_decay", low=0.0, high=1.0, low_open=True
@@ -169,7 +184,7 @@ class ParticleSwarm:
         on strict improvement; the global best is the lowest-index minimum of the personal
         bests and is replaced only when strictly better than the current one.
         """
-        c = np.asarray(costs, dtype=np.float64)
+        c = real_array(costs, "costs")
         if c.shape != (self.n_particles,):
             raise ShapeError(f"costs must have shape ({self.n_particles},), got {c.shape}", "costs")
         if not np.all(np.isfinite(c)):
@@ -260,12 +275,10 @@ class ParticleSwarm:
             n, d = swarm.n_particles, swarm.dims
 
             def arr(key: str, shape: tuple[int, ...]) -> FloatArray:
-                a = np.array(
-                    [np.inf if v is None else v for v in state[key]]
-                    if key == "pbest_cost"
-                    else state[key],
-                    dtype=np.float64,
-                )
+                raw = state[key]
+                if key == "pbest_cost" and isinstance(raw, list):
+                    raw = [np.inf if v is None else v for v in raw]
+                a = np.array(real_array(raw, f"state.{key}"), dtype=np.float64)
                 if a.shape != shape:
                     raise ShapeError(
                         f"state[{key!r}] has shape {a.shape}, expected {shape}", "state"
@@ -277,19 +290,50 @@ class ParticleSwarm:
             swarm.pbest_x = arr("pbest_x", (n, d))
             swarm.pbest_cost = arr("pbest_cost", (n,))
             swarm.best_x = None if state["best_x"] is None else arr("best_x", (d,))
-            swarm.best_cost = math.inf if state["best_cost"] is None else float(state["best_cost"])
+            best = state["best_cost"]
+            swarm.best_cost = math.inf if best is None else check_real(best, "state.best_cost")
             swarm.iteration = check_int(state["iteration"], "state.iteration", 0)
             if (swarm.best_x is None) != (swarm.iteration == 0):
                 raise ConfigError("state: best_x must be set exactly when iteration > 0", "state")
+            swarm._check_restored()
             rs = from_tagged(state["rng"])
+            if rs.get("bit_generator") not in _BIT_GENERATORS:
+                raise ConfigError(
+                    f"state.rng: unknown bit generator {rs.get('bit_generator')!r}", "state"
+                )
             bit_gen = getattr(np.random, rs["bit_generator"])()
             bit_gen.state = rs
             swarm._rng = np.random.Generator(bit_gen)
         except ConfigError:
             raise
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
             raise ConfigError(f"malformed swarm state: {exc!r}", "state") from exc
         return swarm
+
+    def _check_restored(self) -> None:
+        """A restored state must be one the swarm can reach: positions and bests inside
+        the box, finite velocities within ``vmax``, the global best the best of the
+        personal bests."""
+        lb, ub, vmax = self.lb, self.ub, self.vmax
+        for key in ("positions", "pbest_x"):
+            a = getattr(self, key)
+            if not (np.all(np.isfinite(a)) and np.all(a >= lb) and np.all(a <= ub)):
+                raise ConfigError(f"state.{key}: not finite and inside the bounds", "state")
+        v = self.velocities
+        if not (np.all(np.isfinite(v)) and np.all(np.abs(v) <= vmax)):
+            raise ConfigError("state.velocities: not finite and within vmax", "state")
+        c = self.pbest_cost
+        if np.any(np.isnan(c)) or np.any(c == -np.inf):
+            raise ConfigError("state.pbest_cost: NaN or -inf", "state")
+        if self.best_x is None:
+            if np.any(np.isfinite(c)) or math.isfinite(self.best_cost):
+                raise ConfigError("state: costs recorded before the first tell", "state")
+            return
+        bx = self.best_x
+        if not (np.all(np.isfinite(bx)) and np.all(bx >= lb) and np.all(bx <= ub)):
+            raise ConfigError("state.best_x: not finite and inside the bounds", "state")
+        if not np.all(np.isfinite(c)) or self.best_cost != float(np.min(c)):
+            raise ConfigError("state.best_cost: not the least of the personal bests", "state")
 
     def __repr__(self) -> str:
         return (

@@ -34,14 +34,43 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._checks import real_array
+from .._files import atomic_write, check_output_file, read_json
 from .._jsonable import to_jsonable
+from .._limits import MAX_DATA_FILE_BYTES
 from .._model.fuzzy_gain import FuzzyGain
 from .._plotting import plot_convergence
-from ..errors import ConfigError
+from ..errors import ConfigError, InputFileError, OutputError
 
-__all__ = ["OptimizeResult"]
+__all__ = ["OptimizeResult", "check_result_path", "is_result_file"]
 
 _ARRAY_KEYS = ("x", "population", "population_costs", "output_mfs")
+
+
+def _input_error(message: str) -> InputFileError:
+    return InputFileError(f"result: {message}", "result")
+
+
+def _looks_like_result(data: Any) -> bool:
+    return isinstance(data, dict) and {"x", "fun", "nit", "nfev"} <= set(data)
+
+
+def is_result_file(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` holds a result written by :meth:`OptimizeResult.to_json`."""
+    try:
+        return _looks_like_result(read_json(path, MAX_DATA_FILE_BYTES, _input_error))
+    except InputFileError:
+        return False
+
+
+def check_result_path(path: str | os.PathLike[str]) -> Path:
+    """Refuse, before any work, a result path that cannot be written, or that holds
+    anything but a fuzzy_l1 result (:class:`~fuzzy_l1.errors.OutputError`)."""
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"result: {message}", "result")
+
+    return check_output_file(path, error, is_result_file, "fuzzy_l1 result")
 
 
 class OptimizeResult(dict):
@@ -98,17 +127,32 @@ class OptimizeResult(dict):
         return out
 
     def to_json(self, path: str | os.PathLike[str]) -> None:
-        """Write :meth:`to_dict` to ``path`` as JSON (floats round-trip exactly)."""
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+        """Write :meth:`to_dict` to ``path`` as JSON (floats round-trip exactly), atomically.
+
+        An existing file is replaced only if it is a result written by this method;
+        anything else there (another file, a folder, a link, a device) is an
+        :class:`~fuzzy_l1.errors.OutputError` and is left untouched."""
+        target = check_result_path(path)
+        try:
+            text = json.dumps(self.to_dict(), indent=1)
+        except (TypeError, ValueError) as exc:
+            raise OutputError(f"result: not JSON-serialisable: {exc}", "result") from None
+        atomic_write(target, text.encode("utf-8"))
 
     @classmethod
     def from_json(cls, path: str | os.PathLike[str]) -> OptimizeResult:
-        """Read a result written by :meth:`to_json`; arrays come back as float64 ndarrays."""
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        """Read a result written by :meth:`to_json`; arrays come back as float64 ndarrays.
+
+        The file must be a regular file of at most ``MAX_DATA_FILE_BYTES`` bytes holding a
+        result (``x``, ``fun``, ``nit``, ``nfev``); otherwise an
+        :class:`~fuzzy_l1.errors.InputFileError` (field ``"result"``)."""
+        data = read_json(path, MAX_DATA_FILE_BYTES, _input_error)
+        if not _looks_like_result(data):
+            raise _input_error(f"{str(path)!r} is not a fuzzy_l1 result (x, fun, nit, nfev)")
         res = cls(data)
         for key in _ARRAY_KEYS:
             if res.get(key) is not None:
-                res[key] = np.array(res[key], dtype=np.float64)
+                res[key] = real_array(res[key], f"result.{key}")
         if res.get("fun", 0.0) is None:
             res["fun"] = math.inf
         if res.get("problem") != "paper":
