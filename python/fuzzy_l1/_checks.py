@@ -64,6 +64,11 @@ def real_array(value: Any, field: str, ndim: int | None = None) -> FloatArray:
         except (TypeError, ValueError, OverflowError) as exc:
             raise ShapeError(f"{field}: expected an array of numbers ({exc})", field) from None
     kind = arr.dtype.kind
+    if kind in _REAL_KINDS and arr.size and not isinstance(value, np.ndarray):
+        # numpy turns a bool among numbers into 0.0 or 1.0: look at the elements given.
+        items = np.asarray(value, dtype=object)
+        if any(isinstance(v, (bool, np.bool_)) for v in items.flat):
+            raise ShapeError(f"{field}: expected real numbers, got a bool", field)
     if kind == "O":
         if not all(is_real_number(v) for v in arr.flat):
             bad = next(v for v in arr.flat if not is_real_number(v))

@@ -130,10 +130,13 @@ class Experiment:
         kw = (self.pso or PsoSettings()).kwargs()
         kw.update(overrides)
         box = check_bounds(kw["bounds"])
-        inside = (
-            box.shape == PAPER_BOUNDS.shape
-            and bool(np.all(box[:, 0] >= PAPER_BOUNDS[:, 0]))
-            and bool(np.all(box[:, 1] <= PAPER_BOUNDS[:, 1]))
+        if box.shape != PAPER_BOUNDS.shape:
+            raise ShapeError(
+                f"bounds: the tuned output family has 9 parameters, got {box.shape[0]} rows",
+                field="bounds",
+            )
+        inside = bool(np.all(box[:, 0] >= PAPER_BOUNDS[:, 0])) and bool(
+            np.all(box[:, 1] <= PAPER_BOUNDS[:, 1])
         )
         if spec.is_paper and inside:
             return optimize(self.scenario, **kw)

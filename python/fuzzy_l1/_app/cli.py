@@ -27,6 +27,7 @@ import json
 import platform
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -65,8 +66,16 @@ def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
     p.set_defaults(default_integrator=integrator)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line, like every other error of the command
+    (the sub-command parsers are of this class too)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"fuzzy-l1: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="fuzzy-l1",
         description="Simulate and tune fuzzy-gain L1 adaptive controllers.",
         formatter_class=argparse.RawDescriptionHelpFormatter,

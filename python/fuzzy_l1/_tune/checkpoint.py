@@ -75,7 +75,9 @@ def is_checkpoint_file(path: str | os.PathLike[str]) -> bool:
 def check_checkpoint_path(path: str | os.PathLike[str]) -> Path:
     """Refuse, before any work, a checkpoint path that cannot be written or that holds
     something other than a fuzzy_l1 checkpoint (see :func:`fuzzy_l1._files.check_output_file`)."""
-    return check_output_file(path, _error, is_checkpoint_file, "fuzzy_l1 checkpoint")
+    return check_output_file(
+        path, lambda m: _error(f"checkpoint: {m}"), is_checkpoint_file, "fuzzy_l1 checkpoint"
+    )
 
 
 def save_checkpoint(

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray
+from .._checks import FloatArray, real_array
 from .._simulation import cost_batch
 from ..errors import NonFiniteError, ShapeError
 
@@ -35,7 +35,7 @@ def _evaluate_chunk(
     scenario (``workers`` threads, ``None`` = core default).
     """
     if objective is not None:
-        return np.asarray(objective(params), dtype=np.float64)
+        return real_array(objective(params), "objective")
     return np.asarray(cost_batch(scenario, params, workers=workers), dtype=np.float64)
 
 
@@ -86,7 +86,7 @@ class _Evaluator:
                 self.executor.submit(_evaluate_chunk, *args, c, self.workers) for c in chunks
             ]
             try:
-                parts = [np.asarray(f.result(), dtype=np.float64) for f in futures]
+                parts = [real_array(f.result(), self.field) for f in futures]
             except BaseException:
                 # Ctrl-C or a failed task: do not leave the rest of the batch queued.
                 for f in futures:
