@@ -57,7 +57,7 @@ def real_array(value: Any, field: str, ndim: int | None = None) -> FloatArray:
     and ragged nesting are a :class:`ShapeError` (not an array of numbers) naming
     ``field``."""
     if isinstance(value, np.ndarray):
-        arr: np.ndarray = value
+        arr: NDArray[Any] = value
     else:
         try:
             arr = np.asarray(value)
@@ -109,11 +109,12 @@ def check_int(value: Any, field: str, minimum: int, maximum: int | None = None) 
     naming ``field`` (a bool is not an integer here)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, Integral):
         raise ConfigError(f"{field} must be an integer, got {_kind(value)}", field)
-    if value < minimum:
+    n = int(value)
+    if n < minimum:
         raise OutOfRangeError(f"{field} must be >= {minimum}, got {value!r}", field)
-    if maximum is not None and value > maximum:
+    if maximum is not None and n > maximum:
         raise OutOfRangeError(f"{field} must be <= {maximum} (the limit), got {value!r}", field)
-    return int(value)
+    return n
 
 
 def check_real(

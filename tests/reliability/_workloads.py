@@ -15,4 +15,5 @@ def ticking_sphere(x: FloatArray) -> FloatArray:
     """``sum x_j^2`` after a 1 ms sleep, so that a kill lands in an evaluation about as
     often as in a checkpoint write."""
     time.sleep(0.001)
-    return np.sum(x * x, axis=1)
+    out: FloatArray = np.sum(x * x, axis=1)
+    return out

@@ -9,7 +9,9 @@ import json
 import os
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -52,7 +54,7 @@ def test_evaluate_many_size_is_bounded_before_allocation() -> None:
         ({"n_particles": 50_000, "bounds": [[0.0, 1.0]] * 1000}, L.MAX_SWARM_SIZE),
     ],
 )
-def test_swarm_sizes_are_bounded(kwargs: dict, limit: int) -> None:
+def test_swarm_sizes_are_bounded(kwargs: dict[str, Any], limit: int) -> None:
     args = {"objective": sphere, "bounds": [[0.0, 1.0]], "progress": False, **kwargs}
     with pytest.raises(OutOfRangeError, match=str(limit)):
         f.optimize(**args)
@@ -107,7 +109,12 @@ def test_devices_and_fifos_are_not_read(tmp_path: Path) -> None:
             done = threading.Event()
             caught: list[BaseException] = []
 
-            def run(read=read, path=path, caught=caught, done=done) -> None:
+            def run(
+                read: Callable[[Path], object] = read,
+                path: Path = path,
+                caught: list[BaseException] = caught,
+                done: threading.Event = done,
+            ) -> None:
                 try:
                     read(path)
                 except BaseException as exc:  # noqa: BLE001 - recorded, checked below

@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pytest
@@ -105,7 +105,7 @@ def test_complex_arrays_are_refused_not_truncated() -> None:
 
 def test_bool_arrays_are_refused() -> None:
     with pytest.raises(ShapeError, match="bool"):
-        f.Plant(b=np.array([False, True]))
+        f.Plant(b=cast(Any, np.array([False, True])))
     with pytest.raises(ShapeError, match="bool"):
         f.cost_batch(f.paper_scenario(1, t_end=0.1), np.ones((1, 9), dtype=bool))
 

@@ -15,6 +15,7 @@ import pytest
 from _objectives import sphere
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from numpy.typing import NDArray
 
 import fuzzy_l1 as f
 from fuzzy_l1._tune.checkpoint import load_checkpoint, save_checkpoint
@@ -38,9 +39,10 @@ class Counting:
     def __init__(self) -> None:
         self.calls = 0
 
-    def __call__(self, x: np.ndarray) -> np.ndarray:
+    def __call__(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         self.calls += 1
-        return sphere(x)
+        out: NDArray[np.float64] = sphere(x)
+        return out
 
 
 def _snapshot(p: Path) -> tuple[str, bytes | None]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pytest
@@ -27,10 +27,10 @@ SITES: dict[str, Callable[[Path], Any]] = {
     "universe of strings": lambda t: f.FuzzyVariable("e", ("a", "b"), ()),
     "term params of strings": lambda t: f.Term("Z", "triangle", ("0", "1", "2")),
     "resolution a string": lambda t: f.FuzzyGain.paper().__class__(
-        [], f.FuzzyVariable("k", (0, 1), ()), [], resolution="many"
+        [], f.FuzzyVariable("k", (0, 1), ()), [], resolution=cast(Any, "many")
     ),
-    "rule weight a string": lambda t: f.FuzzyRule(("Z",), "L", weight="1"),
-    "evaluate with a string": lambda t: f.FuzzyGain.paper().evaluate("0.1", 0.2),
+    "rule weight a string": lambda t: f.FuzzyRule(("Z",), "L", weight=cast(Any, "1")),
+    "evaluate with a string": lambda t: f.FuzzyGain.paper().evaluate(cast(Any, "0.1"), 0.2),
     "evaluate with too few inputs": lambda t: f.FuzzyGain.paper().evaluate(0.1),
     "evaluate_many of the wrong width": lambda t: f.FuzzyGain.paper().evaluate_many(
         np.zeros((3, 3))
@@ -70,10 +70,10 @@ SITES: dict[str, Callable[[Path], Any]] = {
     "objective returns strings": lambda t: f.optimize(
         objective=lambda x: ["a"] * len(x), bounds=[[0, 1]], progress=False
     ),
-    "bounds of the wrong width with an experiment": lambda t: f.Experiment(
-        f.paper_scenario(1, t_end=0.1)
+    "bounds of the wrong width with an experiment": lambda t: cast(
+        Any, f.Experiment(f.paper_scenario(1, t_end=0.1))
     ).optimize(bounds=[[0, 1]] * 3, iters=1, n_particles=2, progress=False),
-    "toml text not a str": lambda t: f.Experiment.from_toml_text(b"x = 1"),
+    "toml text not a str": lambda t: f.Experiment.from_toml_text(cast(Any, b"x = 1")),
     "scenario file missing": lambda t: f.load_experiment(t / "none.toml"),
     "seed beyond range": lambda t: f.ParticleSwarm([[0, 1]], n_particles=2, rng=-1),
     "poles of strings": lambda t: f.Plant(poles=("1", "2")),
