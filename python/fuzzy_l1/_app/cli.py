@@ -229,6 +229,8 @@ def _cmd_optimize(args) -> int:
         from dask.distributed import Client
 
         executor = Client(args.scheduler)
+    # Created before the run, so that a --checkpoint inside it can be written.
+    out.mkdir(parents=True, exist_ok=True)
     common = dict(
         workers=args.workers,
         executor=executor,
@@ -247,7 +249,6 @@ def _cmd_optimize(args) -> int:
             rng=0 if args.seed is None else args.seed,
             **common,
         )
-    out.mkdir(parents=True, exist_ok=True)
     res["versions"] = _versions()
     res.to_json(path)
     if args.scenario is not None:
