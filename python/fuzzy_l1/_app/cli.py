@@ -26,6 +26,7 @@ import dataclasses
 import json
 import platform
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import NoReturn
 
@@ -200,7 +201,7 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
-def _usage(option: str):
+def _usage(option: str) -> Callable[[str], OutputError]:
     """The error factory for a command-line option (an :class:`OutputError` naming it)."""
 
     def error(message: str) -> OutputError:
@@ -209,7 +210,7 @@ def _usage(option: str):
     return error
 
 
-def _check_out(args) -> tuple[Path, Path, Path]:
+def _check_out(args: argparse.Namespace) -> tuple[Path, Path, Path]:
     """``--out`` checked before any work: a folder (or creatable), whose result.json and
     tuned.toml, if there, were written by fuzzy_l1. Returns the folder and the two paths."""
     out = check_output_dir(args.out, _usage("--out"))
