@@ -29,6 +29,9 @@ SITES: dict[str, Callable[[Path], Any]] = {
     "resolution a string": lambda t: f.FuzzyGain.paper().__class__(
         [], f.FuzzyVariable("k", (0, 1), ()), [], resolution=cast(Any, "many")
     ),
+    "gain inputs that are not variables": lambda t: f.FuzzyGain(
+        cast(Any, ["e", "de"]), f.FuzzyVariable("k", (0, 1), ()), []
+    ),
     "rule weight a string": lambda t: f.FuzzyRule(("Z",), "L", weight=cast(Any, "1")),
     "evaluate with a string": lambda t: f.FuzzyGain.paper().evaluate(cast(Any, "0.1"), 0.2),
     "evaluate with too few inputs": lambda t: f.FuzzyGain.paper().evaluate(0.1),

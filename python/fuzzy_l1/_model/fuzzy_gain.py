@@ -145,6 +145,10 @@ class FuzzyGain:
     ) -> None:
         self.inputs = tuple(inputs)
         self.output = output
+        if not all(isinstance(v, FuzzyVariable) for v in (*self.inputs, output)):
+            raise ConfigError(
+                "fuzzy: inputs and output must be FuzzyVariable objects", field="fuzzy.inputs"
+            )
         self.rules = self._normalise_rules(rules)
         self.operators = {
             "and_op": and_op,
