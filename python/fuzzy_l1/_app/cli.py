@@ -28,16 +28,21 @@ import dataclasses
 import json
 import platform
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
 from .._model.fuzzy_gain import FuzzyGain
+from .._files import check_output_dir, check_output_file
+from .._io.experiment_file import check_experiment_path
 from .._native import _core
-from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
+from .._presets import paper_scenario
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from ..errors import FuzzyL1Error
+from .._tune.result import check_result_path
+from ..errors import FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .reproduce import reproduce
 
@@ -65,8 +70,16 @@ def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
     p.set_defaults(default_integrator=integrator)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line, like every other error of the command
+    (the sub-command parsers are of this class too)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"fuzzy-l1: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="fuzzy-l1",
         description="Simulate and tune fuzzy-gain L1 adaptive controllers.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -169,15 +182,6 @@ def _scenario(args):
     return dataclasses.replace(sc, **changes) if changes else sc
 
 
-def _gain(spec: str):
-    if spec == "fixed":
-        return None
-    if spec == "fuzzy":
-        return np.asarray(PAPER_REFERENCE_PARAMS)
-    data = json.loads(Path(spec).read_text())
-    return np.asarray(data["x"], dtype=float)
-
-
 def _fmt(v) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
@@ -199,13 +203,15 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
+    if args.plot:
+        check_output_file(args.plot, _usage("--plot"))
     sc = _scenario(args)
     if args.fis is not None:
         res = simulate(sc, FuzzyGain.from_fis(args.fis))
     elif args.scenario is not None:
         res = simulate(sc, gain_of(args.gain, experiment_of(args)))
     else:
-        res = simulate(sc, _gain(args.gain))
+        res = simulate(sc, gain_of(args.gain))
     report = {
         "scenario": sc.name,
         "gain": res.label,
@@ -226,13 +232,37 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _usage(option: str) -> Callable[[str], OutputError]:
+    """The error factory for a command-line option (an :class:`OutputError` naming it)."""
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"{option}: {message}", option.lstrip("-"))
+
+    return error
+
+
+def _check_out(args: argparse.Namespace) -> tuple[Path, Path, Path]:
+    """``--out`` checked before any work: a folder (or creatable), whose result.json and
+    tuned.toml, if there, were written by fuzzy_l1. Returns the folder and the two paths."""
+    out = check_output_dir(args.out, _usage("--out"))
+    path, tuned = out / "result.json", out / "tuned.toml"
+    if out.is_dir():
+        check_result_path(path)
+        if args.scenario is not None:
+            check_experiment_path(tuned)
+    return out, path, tuned
+
+
 def _cmd_optimize(args) -> int:
+    out, path, tuned = _check_out(args)
     sc = _scenario(args)
     executor = None
     if args.scheduler:
         from dask.distributed import Client
 
         executor = Client(args.scheduler)
+    # Created before the run, so that a --checkpoint inside it can be written.
+    out.mkdir(parents=True, exist_ok=True)
     common = dict(
         workers=args.workers,
         executor=executor,
@@ -251,12 +281,9 @@ def _cmd_optimize(args) -> int:
             rng=0 if args.seed is None else args.seed,
             **common,
         )
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / "result.json"
     res["versions"] = _versions()
     res.to_json(path)
     if args.scenario is not None:
-        tuned = args.out / "tuned.toml"
         exp.with_params(res.x).to_toml(tuned)
         print(f"wrote {tuned} (the experiment with the tuned output MFs)")
     fixed = simulate(sc)
@@ -294,8 +321,20 @@ def _versions() -> dict:
     }
 
 
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split("\n")).strip()
+    return text or type(exc).__name__
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the process exit status."""
+    """Entry point; returns the process exit status.
+
+    Exit status: 0 done; 2 a usage error, i.e. the command line or an input it names is
+    wrong (argparse's own errors, and every :class:`~fuzzy_l1.errors.FuzzyL1Error`:
+    a bad option value, scenario file, checkpoint or output path); 1 a failure of the
+    run itself (an ``OSError`` such as a full disk, or ``MemoryError``); 130 Ctrl-C.
+    Errors are one line on stderr, ``fuzzy-l1: error: ...``, never a traceback.
+    """
     args = build_parser().parse_args(argv)
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
@@ -304,8 +343,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:
-        print(f"fuzzy-l1: error: {exc}", file=sys.stderr)
+        print(f"fuzzy-l1: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"fuzzy-l1: error:{where} {exc.strerror or _one_line(exc)}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("fuzzy-l1: error: out of memory", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("fuzzy-l1: interrupted", file=sys.stderr)
         return 130
