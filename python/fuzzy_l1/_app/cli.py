@@ -34,15 +34,15 @@ from typing import NoReturn
 
 import numpy as np
 
-from .._model.fuzzy_gain import FuzzyGain
 from .._files import check_output_dir, check_output_file
 from .._io.experiment_file import check_experiment_path
+from .._model.fuzzy_gain import FuzzyGain
 from .._native import _core
 from .._presets import paper_scenario
 from .._simulation import simulate
 from .._tune.optimize import optimize
 from .._tune.result import check_result_path
-from ..errors import FuzzyL1Error, OutputError
+from ..errors import ConfigError, FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .reproduce import reproduce
 
@@ -163,8 +163,10 @@ def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
 
 
 def _cmd_export(args) -> int:
-    """Writes the paper FLC with the given output parameters as .fis or .fll."""
-    gain = FuzzyGain.paper(_gain(args.gain))
+    """Writes the fuzzy schedule named by ``--gain`` as .fis or .fll."""
+    gain = gain_of(args.gain)
+    if gain is None:
+        raise ConfigError("--gain: the fixed gain has no fuzzy system to export", field="gain")
     getattr(gain, f"to_{args.format}")(args.out, overwrite=args.force)
     print(f"wrote {args.out}")
     return 0

@@ -8,9 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_int, number, real_array
 from .._interop import read_fis, read_fll, write_fis, write_fll
 from .._interop.convert import compile_from_file, gain_description, gain_from_description
-from .._checks import check_int, number, real_array
 from .._limits import MAX_EVAL_POINTS, MAX_SURFACE_N
 from .._native import _core
 from ..errors import ConfigError, OutOfRangeError, ShapeError
