@@ -25,6 +25,7 @@ nav:
       - Expressions: EXPRESSIONS.md
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
+      - MATLAB, Octave and fuzzylite files: INTEROP.md
       - Reproduction of the paper: REPRODUCTION.md
       - Performance: PERFORMANCE.md
   - Gallery: gallery.md

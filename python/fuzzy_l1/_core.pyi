@@ -7,7 +7,7 @@ section's ``kind`` picks the keys the core reads; the others may be present and 
 ignored (``Scenario.to_core()`` writes every field of every section).
 """
 
-from typing import Literal, NotRequired, Required, TypedDict, final, type_check_only
+from typing import Literal, NotRequired, Required, TypeAlias, TypedDict, final, type_check_only
 
 import numpy as np
 from numpy.typing import NDArray
@@ -206,14 +206,30 @@ class Model:
     def n_ticks(self) -> int: ...
 
 # ------------------------------------------------------------------------- fuzzy systems
+_TermKind: TypeAlias = Literal[
+    "triangle",
+    "trapezoid",
+    "gaussian",
+    "gauss2mf",
+    "gbellmf",
+    "sigmf",
+    "dsigmf",
+    "psigmf",
+    "smf",
+    "zmf",
+    "pimf",
+    "constant",
+]
+
 @type_check_only
 class VariableSpec(TypedDict):
     """A fuzzy variable: ``terms`` are ``(label, kind, params)`` with kind triangle
-    ``(l, c, h)``, trapezoid ``(a, b, c, d)`` or gaussian ``(mean, sigma)``."""
+    ``(l, c, h)``, trapezoid ``(a, b, c, d)``, gaussian ``(mean, sigma)`` or one of
+    MATLAB's other shapes with MATLAB's parameters (docs/INTEROP.md)."""
 
     name: str
     universe: list[float] | tuple[float, float]
-    terms: list[tuple[str, Literal["triangle", "trapezoid", "gaussian"], list[float]]]
+    terms: list[tuple[str, _TermKind, list[float]]]
 
 @final
 class FuzzySystem:
@@ -226,9 +242,13 @@ class FuzzySystem:
         rules: list[tuple[list[int | None], int, float]],
         and_op: Literal["min", "product"] = "min",
         implication: Literal["min", "product"] = "min",
-        aggregation: Literal["max", "bounded_sum", "sum"] = "max",
-        defuzzifier: Literal["centroid", "bisector", "mom", "weighted_average"] = "centroid",
+        aggregation: Literal["max", "bounded_sum", "sum", "unbounded_sum", "probor"] = "max",
+        defuzzifier: Literal[
+            "centroid", "bisector", "mom", "som", "lom", "weighted_average"
+        ] = "centroid",
         resolution: int = 1001,
+        or_op: Literal["max", "probor"] = "max",
+        logic: list[tuple[Literal["and", "or"], list[bool]]] | None = None,
     ) -> FuzzySystem: ...
     @staticmethod
     def paper(params: list[float]) -> FuzzySystem: ...

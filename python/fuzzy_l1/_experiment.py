@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray
+from ._checks import FloatArray, check_bounds
 from ._io.experiment_file import parts_from_text, read_parts, to_table, write_parts
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.fuzzy_spec import FuzzySpec
@@ -30,9 +30,10 @@ from ._model.paper import PAPER_BOUNDS
 from ._model.pso_settings import PsoSettings
 from ._model.scenario import Scenario
 from ._native import _core
+from ._simulation import SCHEDULE_INPUTS
 from ._tune.optimize import optimize
 from ._tune.result import OptimizeResult
-from .errors import ConfigError
+from .errors import ConfigError, ShapeError
 
 __all__ = ["PsoSettings", "Experiment", "load_experiment"]
 
@@ -46,6 +47,12 @@ class SpecCost:
     releases the interpreter lock, so threads run in parallel). Picklable."""
 
     def __init__(self, scenario: Scenario, spec: FuzzySpec, workers: int | None = None) -> None:
+        if len(spec.inputs) != SCHEDULE_INPUTS:
+            raise ShapeError(
+                f"fuzzy.inputs: the gain schedule feeds {SCHEDULE_INPUTS} inputs (e_n, de_n), "
+                f"the [fuzzy] system has {len(spec.inputs)}",
+                field="fuzzy.inputs",
+            )
         self.scenario, self.spec, self.workers = scenario, spec, workers
 
     def _one(self, row: FloatArray) -> float:
@@ -133,8 +140,15 @@ class Experiment:
             )
         kw = (self.pso or PsoSettings()).kwargs()
         kw.update(overrides)
-        box = np.asarray(kw["bounds"], dtype=float)
-        inside = np.all(box[:, 0] >= PAPER_BOUNDS[:, 0]) and np.all(box[:, 1] <= PAPER_BOUNDS[:, 1])
+        box = check_bounds(kw["bounds"])
+        if box.shape != PAPER_BOUNDS.shape:
+            raise ShapeError(
+                f"bounds: the tuned output family has 9 parameters, got {box.shape[0]} rows",
+                field="bounds",
+            )
+        inside = bool(np.all(box[:, 0] >= PAPER_BOUNDS[:, 0])) and bool(
+            np.all(box[:, 1] <= PAPER_BOUNDS[:, 1])
+        )
         if spec.is_paper and inside:
             return optimize(self.scenario, **kw)
         workers = kw.pop("workers", None)

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Any, Protocol, TypeAlias, cast
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray
+from ._checks import FloatArray, real_array
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.paper import PAPER_OUTPUT_UNIVERSE, PAPER_TERMS, paper_output_mfs
 from .errors import ConfigError, ShapeError
@@ -204,8 +204,8 @@ def _default_gain(gain: GainLike) -> FuzzyGain:
     if isinstance(gain, FuzzyGain):
         return gain
     if isinstance(gain, dict) and "x" in gain:  # an OptimizeResult
-        return FuzzyGain.paper(np.asarray(gain["x"], dtype=float))
-    return FuzzyGain.paper(np.asarray(gain, dtype=float))
+        return FuzzyGain.paper(real_array(gain["x"], "gain"))
+    return FuzzyGain.paper(real_array(gain, "gain"))
 
 
 def plot_input_mfs(gain: GainLike = None) -> Figure:
@@ -240,7 +240,7 @@ def _as_output_terms(obj: OutputMfsLike) -> tuple[list[_TermSpec], tuple[float, 
         return terms, obj.output.universe
     if isinstance(obj, dict):  # an OptimizeResult: prefer its stored MFs
         obj = obj["output_mfs"] if obj.get("output_mfs") is not None else obj["x"]
-    arr = np.asarray(obj, dtype=float)
+    arr = real_array(obj, "params")
     if arr.shape == (9,):
         arr = paper_output_mfs(arr)
     if arr.ndim != 2 or arr.shape[1] != 3:

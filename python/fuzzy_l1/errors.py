@@ -17,6 +17,9 @@ __all__ = [
     "DesignError",
     "CheckpointError",
     "ScenarioFileError",
+    "FuzzyFileError",
+    "OutputError",
+    "InputFileError",
 ]
 
 
@@ -57,6 +60,18 @@ class CheckpointError(FuzzyL1Error, ValueError):
     """A checkpoint file is corrupt or does not match the requested run."""
 
 
+class OutputError(ConfigError):
+    """An output path cannot be written safely: its folder is missing or not writable, a
+    folder, link or special file is in the way, or the file there was not written by
+    fuzzy_l1 (it is never replaced). Nothing was written."""
+
+
+class InputFileError(ConfigError):
+    """A data file cannot be read: missing, not a regular file, over the size limit, not
+    UTF-8, not valid JSON or CSV, nested too deeply, or of the wrong layout. ``field``
+    names the argument the file came from."""
+
+
 class ScenarioFileError(ConfigError):
     """A scenario file cannot be read: TOML syntax, an unknown or misplaced key, a value
     of the wrong type, a missing section. ``path`` is the file; ``field`` the dotted key.
@@ -68,3 +83,26 @@ class ScenarioFileError(ConfigError):
     def __init__(self, message: str, field: str | None = None, path: str | None = None) -> None:
         super().__init__(message, field)
         self.path = path
+
+
+class FuzzyFileError(ScenarioFileError):
+    """A fuzzy-system file (MATLAB/Octave ``.fis``, fuzzylite ``.fll``) cannot be read or
+    written: syntax, an unsupported construct (Sugeno type, unknown membership function
+    or method), a wrong parameter count, a rule naming a missing term, a non-finite
+    number, a duplicate section, a truncated or oversized file, bytes that are not UTF-8.
+
+    ``path`` is the file, ``line`` the 1-based line number (``None`` when the error is
+    about the whole file) and ``field`` the key (``"Input1.MF2"``, ``"Rules[3]"``).
+    The message starts with ``path:line:``.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        field: str | None = None,
+        path: str | None = None,
+        line: int | None = None,
+    ):
+        where = f"{path}:{line}: " if line is not None else f"{path}: "
+        super().__init__(where + message, field, path)
+        self.line = line

@@ -10,6 +10,7 @@ mod errors;
 mod expr;
 mod fuzzy;
 mod kinds;
+mod model;
 mod paper;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,95 +21,17 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::control::design;
 use crate::error::CoreError;
 use crate::fuzzy::{
     paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
 };
 use crate::model::schedule::GainSchedule;
-use crate::model::Model;
 use crate::run::batch;
 use crate::run::simulate::simulate as core_simulate;
 
 use errors::{to_pyerr, IntoPyResult};
 use fuzzy::PyFuzzySystem;
-
-/// A validated, designed model (immutable).
-#[pyclass(name = "Model", module = "fuzzy_l1._core", frozen)]
-struct PyModel {
-    inner: Arc<Model>,
-}
-
-fn rows(v: &[f64], n: usize) -> Vec<Vec<f64>> {
-    v.chunks(n).map(<[f64]>::to_vec).collect()
-}
-
-#[pymethods]
-impl PyModel {
-    /// Builds the model from the dict of `Scenario.to_core()`; raises typed errors.
-    #[new]
-    fn new(spec: Bound<'_, PyAny>) -> PyResult<Self> {
-        let spec = convert::model_spec(&spec).into_py_result()?;
-        let model = Model::new(&spec).into_py_result()?;
-        Ok(PyModel {
-            inner: Arc::new(model),
-        })
-    }
-
-    /// Plant order n.
-    #[getter]
-    fn n(&self) -> usize {
-        self.inner.plant.n
-    }
-
-    /// Nominal feedback km, shape (n,).
-    #[getter]
-    fn km(&self) -> Vec<f64> {
-        self.inner.plant.km[..self.inner.plant.n].to_vec()
-    }
-
-    /// Desired closed loop Am = A − b kmᵀ, n × n.
-    #[getter]
-    fn am(&self) -> Vec<Vec<f64>> {
-        let n = self.inner.plant.n;
-        (0..n).map(|i| self.inner.l1.am[i][..n].to_vec()).collect()
-    }
-
-    /// Lyapunov matrix P, n × n.
-    #[getter]
-    fn p(&self) -> Vec<Vec<f64>> {
-        rows(&self.inner.p, self.inner.plant.n)
-    }
-
-    /// Feedforward gain kg = −1/(c Am⁻¹ b).
-    #[getter]
-    fn kg(&self) -> f64 {
-        self.inner.l1.kg
-    }
-
-    /// Eigenvalues of Am as (re, im) pairs.
-    #[getter]
-    fn poles(&self) -> Vec<(f64, f64)> {
-        let n = self.inner.plant.n;
-        let am = nalgebra::DMatrix::from_fn(n, n, |i, j| self.inner.l1.am[i][j]);
-        design::eigenvalues(&am)
-            .into_iter()
-            .map(|p| (p.re, p.im))
-            .collect()
-    }
-
-    /// Samples over the horizon, t = 0 included.
-    #[getter]
-    fn n_samples(&self) -> usize {
-        self.inner.n_samples()
-    }
-
-    /// Ticks of the time grid over the horizon (RK4: steps of dt).
-    #[getter]
-    fn n_ticks(&self) -> u64 {
-        self.inner.timing.n_ticks
-    }
-}
+use model::PyModel;
 
 /// Runs `work` on a worker thread without the interpreter lock, polling for signals.
 fn run_interruptible<T: Send>(

@@ -13,7 +13,7 @@ use crate::fuzzy::DEFAULT_RESOLUTION;
 use crate::model::{Model, ModelSpec};
 
 use super::errors::IntoPyResult;
-use super::PyModel;
+use super::model::PyModel;
 
 /// The five output triangles `[l, c, h]` (Z, VS, S, L, VL) of the tied family from the 9
 /// parameters, without the bounds check of `paper_output_mfs` (any 9 numbers).

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
+from .._checks import check_int, number, real_array
+from .._interop import read_fis, read_fll, write_fis, write_fll
+from .._interop.convert import compile_from_file, gain_description, gain_from_description
+from .._limits import MAX_EVAL_POINTS, MAX_SURFACE_N
 from .._native import _core
-from ..errors import ConfigError, ShapeError
+from ..errors import ConfigError, OutOfRangeError, ShapeError
 from .paper import (
     PAPER_INPUT_TERMS,
     PAPER_INPUT_UNIVERSE,
@@ -25,18 +28,35 @@ from .paper import (
 
 __all__ = ["Term", "FuzzyVariable", "FuzzyRule", "FuzzyGain", "table_rules"]
 
-#: Parameters per term kind; the kinds are the core's (a test checks the two agree).
-_PARAMS = {"triangle": 3, "trapezoid": 4, "gaussian": 2}
+#: Parameters per term kind; the kinds are the core's (a test checks the two agree). After
+#: the piecewise-linear three come the other MATLAB shapes, by their MATLAB names and
+#: parameter order.
+_PARAMS = {
+    "triangle": 3,
+    "trapezoid": 4,
+    "gaussian": 2,
+    "gauss2mf": 4,
+    "gbellmf": 3,
+    "sigmf": 2,
+    "dsigmf": 4,
+    "psigmf": 4,
+    "smf": 2,
+    "zmf": 2,
+    "pimf": 4,
+    "constant": 1,
+}
 TERM_KINDS: tuple[str, ...] = tuple(_core.KINDS["term"])
 
 
 @dataclass(frozen=True)
 class Term:
     """A linguistic term: ``kind`` in triangle ``(l, c, h)``, trapezoid ``(a, b, c, d)``,
-    gaussian ``(mean, sigma)``."""
+    gaussian ``(mean, sigma)``, or one of MATLAB's ``gauss2mf``, ``gbellmf``, ``sigmf``,
+    ``dsigmf``, ``psigmf``, ``smf``, ``zmf``, ``pimf``, ``constant`` with MATLAB's
+    parameters (see docs/INTEROP.md)."""
 
     label: str
-    kind: Literal["triangle", "trapezoid", "gaussian"]
+    kind: str
     params: tuple
 
     def __post_init__(self) -> None:
@@ -45,7 +65,8 @@ class Term:
                 f"term {self.label!r}: kind {self.kind!r} is not one of {', '.join(TERM_KINDS)}",
                 field=f"fuzzy.{self.label}",
             )
-        params = tuple(float(v) for v in np.ravel(np.asarray(self.params, dtype=float)))
+        field = f"fuzzy.{self.label}"
+        params = tuple(float(v) for v in np.ravel(real_array(self.params, field)))
         if len(params) != _PARAMS[self.kind]:
             raise ShapeError(
                 f"term {self.label!r}: a {self.kind} needs {_PARAMS[self.kind]} parameters, "
@@ -64,7 +85,9 @@ class FuzzyVariable:
     terms: tuple
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
+        # Numbers only; the core checks there are two, ordered (naming the input).
+        universe = real_array(self.universe, f"{self.name}.universe", 1)
+        object.__setattr__(self, "universe", tuple(float(v) for v in universe))
         object.__setattr__(self, "terms", tuple(self.terms))
         if not all(isinstance(t, Term) for t in self.terms):
             raise ConfigError(f"{self.name}.terms: expected Term objects", field=self.name)
@@ -94,11 +117,18 @@ class FuzzyVariable:
 @dataclass(frozen=True)
 class FuzzyRule:
     """``IF inputs[i] IS antecedents[i] AND … THEN output IS consequent`` (weight in
-    [0, 1]); an antecedent ``None`` means "don't care"."""
+    [0, 1]); an antecedent ``None`` means "don't care". ``connective`` "or" joins the
+    antecedents with the OR operator instead; ``negated[i]`` true reads input ``i``'s
+    term as ``NOT term`` (empty: none negated)."""
 
     antecedents: tuple
     consequent: str
     weight: float = 1.0
+    connective: str = "and"
+    negated: tuple = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "weight", number(self.weight, "fuzzy.rules.weight"))
 
 
 def table_rules(table, rows, cols) -> tuple[FuzzyRule, ...]:
@@ -118,9 +148,13 @@ class FuzzyGain:
     ``rules`` is a list of :class:`FuzzyRule`, or for two inputs a table of output labels
     whose rows range over the terms of ``inputs[1]`` and columns over ``inputs[0]``, in
     the order of their ``terms`` (the paper prints its table this way: rows Δe, columns e).
-    Operators: ``and_op`` min | product, ``implication`` min | product, ``aggregation``
-    max | bounded_sum (alias sum), ``defuzzifier`` centroid | bisector | mom |
-    weighted_average. ``resolution``: sample points used only for Gaussian output terms.
+    Operators: ``and_op`` min | product, ``or_op`` max | probor, ``implication``
+    min | product, ``aggregation`` max | bounded_sum (alias sum) | unbounded_sum | probor,
+    ``defuzzifier`` centroid | bisector | mom | som | lom | weighted_average.
+    ``resolution``: sample points used only for output sets that are not piecewise linear.
+
+    ``to_fis`` / ``from_fis`` and ``to_fll`` / ``from_fll`` write and read the system as a
+    MATLAB/Octave or fuzzylite file (docs/INTEROP.md).
     """
 
     def __init__(
@@ -134,16 +168,22 @@ class FuzzyGain:
         aggregation: str = "max",
         defuzzifier: str = "centroid",
         resolution: int = 1001,
+        or_op: str = "max",
     ) -> None:
         self.inputs = tuple(inputs)
         self.output = output
+        if not all(isinstance(v, FuzzyVariable) for v in (*self.inputs, output)):
+            raise ConfigError(
+                "fuzzy: inputs and output must be FuzzyVariable objects", field="fuzzy.inputs"
+            )
         self.rules = self._normalise_rules(rules)
         self.operators = {
             "and_op": and_op,
             "implication": implication,
             "aggregation": aggregation,
             "defuzzifier": defuzzifier,
-            "resolution": int(resolution),
+            "resolution": check_int(resolution, "fuzzy.resolution", 2),
+            "or_op": or_op,
         }
         self.params: np.ndarray | None = None
         core_rules = [
@@ -157,8 +197,13 @@ class FuzzyGain:
             )
             for r, rule in enumerate(self.rules)
         ]
+        logic = [(r.connective, [bool(n) for n in r.negated]) for r in self.rules]
         self.system = _core.FuzzySystem(
-            [v.to_core() for v in self.inputs], self.output.to_core(), core_rules, **self.operators
+            [v.to_core() for v in self.inputs],
+            self.output.to_core(),
+            core_rules,
+            logic=logic,
+            **self.operators,
         )
 
     def _normalise_rules(self, rules) -> tuple[FuzzyRule, ...]:
@@ -192,7 +237,7 @@ class FuzzyGain:
         """The paper's controller (docs/MODEL.md §3–4) with the 9 output-MF parameters ``params``
         (default: the hand-picked reference set). Raises if outside ``PAPER_BOUNDS``."""
         p = PAPER_REFERENCE_PARAMS if params is None else params
-        arr = np.asarray(p, dtype=float)
+        arr = real_array(p, "params")
         if arr.shape != (9,):
             raise ShapeError(
                 f"params: expected 9 output-MF parameters, got shape {arr.shape}",
@@ -215,7 +260,7 @@ class FuzzyGain:
         gain.rules = tuple(
             sorted(rules, key=lambda r: (order[r.antecedents[1]], order[r.antecedents[0]]))
         )
-        gain.operators = dict(PAPER_OPERATORS)
+        gain.operators = {**PAPER_OPERATORS, "or_op": "max"}
         # The core's own paper system: it also accepts the box corner VL_l = VL_c = 8,
         # where VL is a zero-width triangle that the general constructor rejects.
         gain.system = _core.FuzzySystem.paper([float(v) for v in arr])
@@ -223,23 +268,83 @@ class FuzzyGain:
         gain.params.setflags(write=False)
         return gain
 
+    def description(self) -> dict:
+        """The neutral description the file codecs read and write (layout in
+        ``fuzzy_l1._interop._describe``)."""
+        return gain_description(self)
+
+    @classmethod
+    def from_description(cls, desc: dict, output: str | None = None) -> FuzzyGain:
+        """The schedule of output ``output`` (a name; optional when there is one) of a
+        description. Rules that do not act on that output are left out: Mamdani outputs
+        do not interact, so the gain is the same as the full system's."""
+        return gain_from_description(cls, desc, output, (Term, FuzzyVariable, FuzzyRule))
+
+    def to_fis(self, path, overwrite: bool = False) -> None:
+        """Writes a MATLAB/Octave ``.fis`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        write_fis(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fis(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fis`` file; ``output`` names the output to schedule with."""
+        return cls._from_file(read_fis(path), path, output)
+
+    def to_fll(self, path, overwrite: bool = False) -> None:
+        """Writes a fuzzylite ``.fll`` file (refuses to replace a file unless
+        ``overwrite``)."""
+        write_fll(self.description(), path, overwrite)
+
+    @classmethod
+    def from_fll(cls, path, output: str | None = None) -> FuzzyGain:
+        """Reads a Mamdani ``.fll`` file; ``output`` names the output to schedule with."""
+        return cls._from_file(read_fll(path), path, output)
+
+    @classmethod
+    def _from_file(cls, desc: dict, path, output: str | None) -> FuzzyGain:
+        return compile_from_file(cls, desc, path, output, (Term, FuzzyVariable, FuzzyRule))
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of inputs of the system."""
+        return len(self.inputs)
+
     def evaluate(self, *inputs: float) -> float | None:
         """Crisp gain for one point of normalised inputs, or None when no rule fires."""
-        return self.system.evaluate([float(v) for v in inputs])
+        if len(inputs) != self.n_inputs:
+            raise ShapeError(
+                f"inputs: expected {self.n_inputs} values, got {len(inputs)}", field="inputs"
+            )
+        return self.system.evaluate([number(v, f"inputs[{i}]") for i, v in enumerate(inputs)])
 
     def evaluate_many(self, points) -> np.ndarray:
-        """Gains for each row of ``points`` (shape ``(m, n_inputs)``); NaN where no rule
-        fires."""
-        arr = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=float)))
+        """Gains for each row of ``points`` (shape ``(m, n_inputs)``, ``m`` at most
+        ``MAX_EVAL_POINTS``); NaN where no rule fires."""
+        size = int(np.size(points)) if isinstance(points, np.ndarray) else None
+        if size is not None and size > MAX_EVAL_POINTS * max(self.n_inputs, 1):
+            raise OutOfRangeError(
+                f"points: {size} numbers is over the limit of {MAX_EVAL_POINTS} points",
+                field="points",
+            )
+        arr = np.ascontiguousarray(np.atleast_2d(real_array(points, "points")))
+        if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
+            raise ShapeError(
+                f"points: expected shape (m, {self.n_inputs}), got {arr.shape}", field="points"
+            )
+        if arr.shape[0] > MAX_EVAL_POINTS:
+            raise OutOfRangeError(
+                f"points: {arr.shape[0]} rows is over the limit of {MAX_EVAL_POINTS}",
+                field="points",
+            )
         return np.asarray(self.system.evaluate_many(arr))
 
     def surface(self, n: int = 101) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Control surface of a two-input system on an ``n × n`` grid over the input
-        universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``)."""
+        universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``);
+        ``2 <= n <= MAX_SURFACE_N``."""
         if len(self.inputs) != 2:
             raise ConfigError("surface: needs a two-input system", field="inputs")
-        if n < 2:
-            raise ConfigError("surface: n must be >= 2", field="n")
+        n = check_int(n, "n", 2, MAX_SURFACE_N)
         a = np.linspace(*self.inputs[0].universe, n)
         b = np.linspace(*self.inputs[1].universe, n)
         x0, x1 = np.meshgrid(a, b)

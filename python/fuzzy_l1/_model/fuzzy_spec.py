@@ -12,11 +12,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray
+from .._checks import FloatArray, real_array
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term, table_rules
@@ -42,7 +43,7 @@ def paper_family_triangles(params: ArrayLike) -> FloatArray:
     """The five output triangles ``[l, c, h]`` (rows Z, VS, S, L, VL; 1/s) of docs/MODEL.md §4
     from the 9 parameters ``params`` (shape (9,)), without the bounds check of
     :func:`fuzzy_l1.paper_output_mfs`. Shape (5, 3)."""
-    p = np.asarray(params, dtype=np.float64)
+    p = real_array(params, "fuzzy.output.params")
     if p.shape != (9,):
         raise ShapeError(f"fuzzy.output.params: expected 9 numbers, got shape {p.shape}",
                          field="fuzzy.output.params")  # fmt: skip
@@ -59,10 +60,11 @@ class PaperOutput:
     params: tuple[float, ...] = _PAPER_PARAMS
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "universe", tuple(float(v) for v in self.universe))
-        tri = paper_family_triangles(self.params)
-        object.__setattr__(self, "params", tuple(float(v) for v in np.asarray(self.params)))
-        del tri
+        universe = real_array(self.universe, "fuzzy.output.universe", 1)
+        object.__setattr__(self, "universe", tuple(float(v) for v in universe))
+        paper_family_triangles(self.params)  # checks the shape and the numbers
+        params = real_array(self.params, "fuzzy.output.params")
+        object.__setattr__(self, "params", tuple(float(v) for v in params))
 
     def variable(self, params: ArrayLike | None = None) -> FuzzyVariable:
         """The output :class:`FuzzyVariable` of the five triangles (1/s) for the 9
@@ -125,7 +127,7 @@ class FuzzySpec:
         """The paper's controller (docs/MODEL.md §3–4), its table in the printed order (VL … Z),
         with the 9 output parameters ``params`` (shape (9,), 1/s; default: the
         hand-picked set)."""
-        p = _PAPER_PARAMS if params is None else tuple(float(v) for v in params)
+        p = _PAPER_PARAMS if params is None else _params(params)
         return cls(
             inputs=_paper_inputs(),
             output=PaperOutput(params=p),
@@ -216,7 +218,7 @@ class FuzzySpec:
             raise ConfigError(
                 "fuzzy.output: explicit terms have no parameters to set", field="fuzzy.output"
             )
-        return replace(self, output=replace(out, params=tuple(float(v) for v in params)))
+        return replace(self, output=replace(out, params=_params(params)))
 
     def gain(self, params: ArrayLike | None = None) -> FuzzyGain:
         """The compiled :class:`FuzzyGain`; for a tunable spec with the 9 output parameters
@@ -227,7 +229,7 @@ class FuzzySpec:
             p = out.params if params is None else params
             if self.is_paper:
                 try:
-                    return FuzzyGain.paper(np.asarray(p, dtype=np.float64))
+                    return FuzzyGain.paper(real_array(p, "fuzzy.output.params"))
                 except ConfigError:
                     pass  # outside the paper box: the general engine decides
             output = out.variable(p)
@@ -243,6 +245,11 @@ class FuzzySpec:
             defuzzifier=self.defuzzifier,
             resolution=self.resolution,
         )
+
+
+def _params(params: Any) -> tuple[float, ...]:
+    """Output parameters as floats (real numbers only, one dimension)."""
+    return tuple(float(v) for v in real_array(params, "fuzzy.output.params", 1))
 
 
 def _rule_key(r: FuzzyRule) -> tuple[tuple[str | None, ...], str, float]:
