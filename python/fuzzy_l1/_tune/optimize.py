@@ -52,6 +52,9 @@ _MESSAGES = {
     3: "maximum time reached",
 }
 
+#: The population cost function: rows ``(N, D)`` to costs ``(N,)``.
+_Costs = Callable[[FloatArray], FloatArray]
+
 
 @dataclass
 class _Run:
@@ -166,7 +169,9 @@ class _Job:
     seed: int | None = None
 
 
-def _check_consts(w0, inertia_decay, c1, c2, vmax_divisor) -> dict[str, float]:
+def _check_consts(
+    w0: Any, inertia_decay: Any, c1: Any, c2: Any, vmax_divisor: Any
+) -> dict[str, float]:
     """The PSO constants, checked, keyed as :class:`ParticleSwarm` takes them."""
     return {
         "w0": check_real(w0, "w0", low=0.0),
@@ -179,7 +184,7 @@ def _check_consts(w0, inertia_decay, c1, c2, vmax_divisor) -> dict[str, float]:
     }
 
 
-def _check_hooks(callback, executor, resume, checkpoint, rng) -> None:
+def _check_hooks(callback: Any, executor: Any, resume: Any, checkpoint: Any, rng: Any) -> None:
     """The non-numeric arguments: callables, the executor, checkpoint and seed types."""
     if callback is not None and not callable(callback):
         raise ConfigError("callback must be callable or None", "callback")
@@ -260,7 +265,7 @@ def _stop_status(job: _Job, run: _Run, start: float) -> int | None:
     return None
 
 
-def _generation(job: _Job, run: _Run, evaluate: Callable, elapsed0: float, start: float) -> float:
+def _generation(job: _Job, run: _Run, evaluate: _Costs, elapsed0: float, start: float) -> float:
     """One generation: ask, evaluate, tell, record. Returns the wall time of this call so far."""
     swarm = run.swarm
     inertia = swarm.inertia
@@ -288,7 +293,13 @@ def _generation(job: _Job, run: _Run, evaluate: Callable, elapsed0: float, start
     return now
 
 
-def _save(job: _Job, run: _Run, fingerprint: dict, settings: dict, elapsed: float) -> None:
+def _save(
+    job: _Job,
+    run: _Run,
+    fingerprint: dict[str, Any],
+    settings: dict[str, Any],
+    elapsed: float,
+) -> None:
     """Writes the state after a generation to the checkpoint file, if there is one."""
     if job.checkpoint is None:
         return
@@ -333,7 +344,13 @@ def _notify(job: _Job, run: _Run, elapsed: float) -> bool:
     return False
 
 
-def _loop(job: _Job, run: _Run, evaluate: Callable, fingerprint: dict, settings: dict) -> int:
+def _loop(
+    job: _Job,
+    run: _Run,
+    evaluate: _Costs,
+    fingerprint: dict[str, Any],
+    settings: dict[str, Any],
+) -> int:
     """Generations until a stop condition; returns the status (see ``_MESSAGES``)."""
     from tqdm import tqdm
 
@@ -367,7 +384,7 @@ def _loop(job: _Job, run: _Run, evaluate: Callable, fingerprint: dict, settings:
     return status
 
 
-def _result(job: _Job, run: _Run, status: int, settings: dict) -> OptimizeResult:
+def _result(job: _Job, run: _Run, status: int, settings: dict[str, Any]) -> OptimizeResult:
     """The :class:`OptimizeResult` of a finished run (paper mode adds the tuned gain)."""
     swarm = run.swarm
     # At least one generation ran (fresh runs always do one; resumed ones did before).
