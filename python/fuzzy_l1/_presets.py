@@ -14,6 +14,7 @@ import dataclasses
 import functools
 from importlib import resources
 from pathlib import Path
+from typing import Any, cast
 
 from ._io.experiment_file import read_parts
 from ._model.paper import (
@@ -35,7 +36,9 @@ __all__ = [
 ]
 
 
-def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Scenario:
+def paper_scenario(
+    case: int = 1, *, t_end: float = 8.0, integrator: str | Integrator = "rk4"
+) -> Scenario:
     """The paper's test case 1, 2 or 3 (docs/MODEL.md §1) with horizon ``t_end`` (s).
 
     Read from the scenario file shipped with the package,
@@ -60,11 +63,12 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
     return dataclasses.replace(base, t_end=t_end, integrator=integrator)
 
 
-def _paper_integrator(case: int, kind) -> Integrator:
+def _paper_integrator(case: int, kind: str) -> Integrator:
     if kind == "rk4":
         return Integrator(kind="rk4")
     # The plant macro step scales with the poles (|p|·H ≈ 0.02).
-    return Integrator(kind=kind, macro_step=2e-4 if case == 3 else 1e-3)
+    # Any other kind is refused by Integrator itself, naming the field.
+    return Integrator(kind=cast(Any, kind), macro_step=2e-4 if case == 3 else 1e-3)
 
 
 def paper_case_path(case: int) -> Path:
