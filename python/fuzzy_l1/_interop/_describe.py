@@ -30,9 +30,14 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
+from typing import Any, TypeAlias, cast
 
 from .._native import _core
 from ..errors import FuzzyFileError, FuzzyL1Error
+
+#: A system description (the layout above) and one of its variables.
+Description: TypeAlias = dict[str, Any]
+Variable: TypeAlias = dict[str, Any]
 
 #: Parameter count of each membership kind.
 PARAM_COUNT = {
@@ -60,7 +65,7 @@ _AGGREGATIONS = {"max", "unbounded_sum", "probor", "bounded_sum"}
 _DEFUZZIFIERS = {"centroid", "bisector", "mom", "som", "lom", "weighted_average"}
 
 
-def read_text(path) -> tuple[str, str]:
+def read_text(path: str | os.PathLike[str]) -> tuple[str, str]:
     """``(text, name)`` of a UTF-8 file no larger than :data:`MAX_BYTES`."""
     name = os.fspath(path)
     p = Path(path)
@@ -87,7 +92,7 @@ def read_text(path) -> tuple[str, str]:
     return text, name
 
 
-def write_text(path, text: str, overwrite: bool) -> None:
+def write_text(path: str | os.PathLike[str], text: str, overwrite: bool) -> None:
     """Writes ``text``; an existing file is replaced only with ``overwrite``."""
     p = Path(path)
     if p.exists() and not overwrite:
@@ -103,7 +108,7 @@ def fmt(x: float) -> str:
     return r[:-2] if r.endswith(".0") else r
 
 
-def finite(text: str, where: dict, key: str) -> float:
+def finite(text: str, where: dict[str, Any], key: str) -> float:
     """Parses one finite number; errors name ``key`` at ``where``."""
     try:
         v = float(text)
@@ -114,7 +119,7 @@ def finite(text: str, where: dict, key: str) -> float:
     return v
 
 
-def check_description(desc: dict) -> None:
+def check_description(desc: Description) -> None:
     """Checks the layout a writer relies on (the core validates values on compile)."""
     for group in ("inputs", "outputs"):
         if not desc.get(group):
@@ -146,12 +151,19 @@ def scaling_notes() -> list[str]:
     ]
 
 
-def validate_variable(var: dict, path: str, head: int | None, keys: dict, key: str) -> None:
+def validate_variable(
+    var: Variable,
+    path: str,
+    head: int | None,
+    keys: dict[str, tuple[int | None, str]],
+    key: str,
+) -> None:
     """Compiles ``var`` alone in the core so that a bad shape (unordered triangle,
     ``sigma <= 0``, …) is reported here with the file, the line of its term and its key;
     ``keys`` maps term labels to ``(line, key)``."""
     try:
-        _core.FuzzySystem([var], var, [([0], 0, 1.0)])
+        spec = cast("_core.VariableSpec", var)  # its values are what the core checks here
+        _core.FuzzySystem([spec], spec, [([0], 0, 1.0)])
     except FuzzyL1Error as exc:
         field = exc.field or ""
         label = field.rsplit(".", 1)[-1].split("[", 1)[0]
