@@ -7,8 +7,17 @@ passed in, so this package depends on nothing but the errors and the core.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
+from typing import Any, TypeAlias, TypeVar
 
 from ..errors import ConfigError, FuzzyFileError, FuzzyL1Error
+from ._describe import Description, Variable
+
+#: The schedule class (what the conversions build).
+_G = TypeVar("_G")
+
+#: The ``(Term, FuzzyVariable, FuzzyRule)`` classes, called as their constructors.
+Parts: TypeAlias = tuple[Callable[..., Any], Callable[..., Any], Callable[..., Any]]
 
 # Aliases the core accepts, to the one name the description uses.
 _CANON = {
@@ -43,7 +52,7 @@ _CANON = {
 }
 
 
-def _var(v) -> dict:
+def _var(v: Any) -> Variable:
     return {
         "name": v.name,
         "universe": [float(x) for x in v.universe],
@@ -51,21 +60,22 @@ def _var(v) -> dict:
     }
 
 
-def gain_description(gain) -> dict:
+def gain_description(gain: Any) -> Description:
     """The description of a schedule (one output)."""
     ops = gain.operators
-    desc = {
+    notes: list[str] = []
+    desc: Description = {
         "name": "fuzzy_l1_gain",
         "inputs": [_var(v) for v in gain.inputs],
         "outputs": [_var(gain.output)],
         "resolution": int(ops.get("resolution", 1001)),
-        "notes": [],
+        "notes": notes,
     }
     for key, table in _CANON.items():
         desc[key] = table[str(ops.get(key, "max" if key == "or_op" else "min")).lower()]
     in_labels = [v.labels for v in gain.inputs]
     out_labels = gain.output.labels
-    rules = []
+    rules: list[dict[str, Any]] = []
     for rule in gain.rules:
         neg = [bool(n) for n in rule.negated] or [False] * len(gain.inputs)
         rules.append(
@@ -82,14 +92,16 @@ def gain_description(gain) -> dict:
         )
     desc["rules"] = rules
     if gain.params is not None:
-        desc["notes"].append(
+        notes.append(
             "The paper's FLC with output parameters "
             + " ".join(repr(float(p)) for p in gain.params)
         )
     return desc
 
 
-def gain_from_description(cls, desc: dict, output, parts) -> object:
+def gain_from_description(
+    cls: Callable[..., _G], desc: Description, output: str | None, parts: Parts
+) -> _G:
     """A schedule of ``cls`` for output ``output`` (name or None) of ``desc``; ``parts``
     is ``(Term, FuzzyVariable, FuzzyRule)``."""
     term_cls, var_cls, rule_cls = parts
@@ -108,13 +120,13 @@ def gain_from_description(cls, desc: dict, output, parts) -> object:
             f"output: no output {output!r} (known: {', '.join(names)})", field="output"
         )
 
-    def variable(v):
+    def variable(v: Variable) -> Any:
         terms = tuple(term_cls(lab, kind, tuple(p)) for lab, kind, p in v["terms"])
         return var_cls(v["name"], tuple(v["universe"]), terms)
 
     inputs = [variable(v) for v in desc["inputs"]]
     out = variable(desc["outputs"][k])
-    rules = []
+    rules: list[Any] = []
     for rule in desc["rules"]:
         c = rule["consequents"][k]
         if c is None:
@@ -146,7 +158,13 @@ def gain_from_description(cls, desc: dict, output, parts) -> object:
     )
 
 
-def compile_from_file(cls, desc: dict, path, output, parts) -> object:
+def compile_from_file(
+    cls: Callable[..., _G],
+    desc: Description,
+    path: str | os.PathLike[str],
+    output: str | None,
+    parts: Parts,
+) -> _G:
     """Like :func:`gain_from_description`; errors found while compiling name the file."""
     try:
         return gain_from_description(cls, desc, output, parts)
