@@ -8,16 +8,20 @@ it within milliseconds and raises ``KeyboardInterrupt``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._checks import real_array
+from ._checks import FloatArray, real_array
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
 from ._native import _core
 from ._plotting import plot_response
 from .errors import ConfigError, OutOfRangeError, ShapeError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["SCHEDULE_INPUTS", "SimResult", "simulate", "cost_batch", "resolve_gain"]
 
@@ -41,18 +45,18 @@ class SimResult:
 
     scenario: Scenario
     gain: FuzzyGain | None
-    t: np.ndarray
-    r: np.ndarray
-    y: np.ndarray
-    e: np.ndarray
-    u: np.ndarray
-    u_ad: np.ndarray
-    k: np.ndarray
-    x: np.ndarray
-    x_hat: np.ndarray
-    omega_hat: np.ndarray
-    theta_hat: np.ndarray
-    sigma_hat: np.ndarray
+    t: FloatArray
+    r: FloatArray
+    y: FloatArray
+    e: FloatArray
+    u: FloatArray
+    u_ad: FloatArray
+    k: FloatArray
+    x: FloatArray
+    x_hat: FloatArray
+    omega_hat: FloatArray
+    theta_hat: FloatArray
+    sigma_hat: FloatArray
     cost: float
     metrics: dict[str, Any] = field(default_factory=dict)
     diverged: bool = False
@@ -73,7 +77,7 @@ class SimResult:
             f"{len(self.t)} samples)"
         )
 
-    def plot(self, **kwargs):
+    def plot(self, **kwargs: Any) -> Figure:
         """Response figure (r and y, u, k, e); see :func:`fuzzy_l1.plotting.plot_response`."""
         return plot_response([self], **kwargs)
 
@@ -91,7 +95,7 @@ def check_schedule_gain(gain: FuzzyGain, field: str = "gain") -> FuzzyGain:
     return gain
 
 
-def resolve_gain(gain) -> FuzzyGain | None:
+def resolve_gain(gain: FuzzyGain | ArrayLike | None) -> FuzzyGain | None:
     """``None`` (fixed gain), a two-input :class:`FuzzyGain`, or 9 paper output-MF
     parameters."""
     if gain is None:
@@ -105,7 +109,7 @@ def resolve_gain(gain) -> FuzzyGain | None:
     return FuzzyGain.paper(gain)
 
 
-def _check_scenario(scenario) -> Scenario:
+def _check_scenario(scenario: Any) -> Scenario:
     if not isinstance(scenario, Scenario):
         raise ConfigError(
             f"scenario: expected a Scenario, got {type(scenario).__name__}", field="scenario"
@@ -113,7 +117,7 @@ def _check_scenario(scenario) -> Scenario:
     return scenario
 
 
-def simulate(scenario: Scenario, gain=None) -> SimResult:
+def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> SimResult:
     """Runs ``scenario`` with the fixed gain (``gain=None``), a :class:`FuzzyGain`, or the
     paper FLC with the 9 output-MF parameters ``gain`` (array-like of length 9)."""
     scenario = _check_scenario(scenario)
@@ -126,27 +130,22 @@ def simulate(scenario: Scenario, gain=None) -> SimResult:
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
-        **{k: raw[k] for k in _ARRAYS},
+        t=raw["t"],
+        r=raw["r"],
+        y=raw["y"],
+        e=raw["e"],
+        u=raw["u"],
+        u_ad=raw["u_ad"],
+        k=raw["k"],
+        x=raw["x"],
+        x_hat=raw["x_hat"],
+        omega_hat=raw["omega_hat"],
+        theta_hat=raw["theta_hat"],
+        sigma_hat=raw["sigma_hat"],
     )
 
 
-_ARRAYS = (
-    "t",
-    "r",
-    "y",
-    "e",
-    "u",
-    "u_ad",
-    "k",
-    "x",
-    "x_hat",
-    "omega_hat",
-    "theta_hat",
-    "sigma_hat",
-)
-
-
-def _check_workers(workers) -> int | None:
+def _check_workers(workers: Any) -> int | None:
     if workers is None:
         return None
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
@@ -154,7 +153,7 @@ def _check_workers(workers) -> int | None:
     return int(workers)
 
 
-def cost_batch(scenario: Scenario, params, *, workers: int | None = None) -> np.ndarray:
+def cost_batch(scenario: Scenario, params: ArrayLike, *, workers: int | None = None) -> FloatArray:
     """Objective ``J`` of the paper FLC for every row of ``params`` (shape ``(n, 9)``),
     evaluated in parallel on ``workers`` threads (default: all cores, or
     ``RAYON_NUM_THREADS``). Returns shape ``(n,)``; diverging rows get the finite penalty
