@@ -15,9 +15,10 @@ written to TOML files with :meth:`Scenario.from_toml` / :meth:`Scenario.to_toml`
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal, cast
 
 import numpy as np
 
@@ -38,7 +39,7 @@ __all__ = [
 ]
 
 
-def _floats(value: Any, field_name: str, ndim: int) -> tuple:
+def _floats(value: Any, field_name: str, ndim: int) -> tuple[Any, ...]:
     """``value`` as nested tuples of floats with exactly ``ndim`` dimensions (real
     numbers only: strings, bools and complex numbers are refused, not converted)."""
     arr = real_array(value, field_name, ndim)
@@ -99,7 +100,7 @@ def _check_signal(value: Any, field_name: str, builtins: tuple[str, ...]) -> Non
         )
 
 
-def _signal_core(value: str, builtins: tuple[str, ...]) -> dict:
+def _signal_core(value: str, builtins: tuple[str, ...]) -> dict[str, Any]:
     if value in builtins:
         return {"kind": value}
     return {"kind": "expr", "expr": value}
@@ -130,7 +131,7 @@ class InputChannel:
             )
         _normalise_numbers(self, "plant.input_channel.", ("omega_a", "gain"))
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         return {"kind": self.kind, "omega_a": self.omega_a, "gain": self.gain}
 
 
@@ -143,10 +144,10 @@ class Unmodeled:
     (``"x1*sin(0.2*t) + x2"``).
     """
 
-    num: tuple = (1.0, -1.0)
-    den: tuple = (1.0, 3.0, 2.0)
+    num: tuple[float, ...] = (1.0, -1.0)
+    den: tuple[float, ...] = (1.0, 3.0, 2.0)
     drive: str = "paper2"
-    drive_weights: tuple | None = None
+    drive_weights: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         _set(self, "num", _floats(self.num, "plant.unmodeled.num", 1))
@@ -164,7 +165,7 @@ class Unmodeled:
                 field="plant.unmodeled.drive_weights",
             )
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         drive = _signal_core(self.drive, DRIVE_KINDS)
         if self.drive == "linear":
             drive["weights"] = list(self.drive_weights or ())
@@ -183,15 +184,15 @@ class Plant:
     ``W{u}`` (the lag state for a lag channel).
     """
 
-    A: tuple = ((0.0, 1.0), (0.0, 0.0))
-    b: tuple = (0.0, 1.0)
-    c: tuple = (1.0, 0.0)
-    poles: tuple | None = (complex(-21.0, 0.743), complex(-21.0, -0.743))
-    km: tuple | None = None
+    A: tuple[tuple[float, ...], ...] = ((0.0, 1.0), (0.0, 0.0))
+    b: tuple[float, ...] = (0.0, 1.0)
+    c: tuple[float, ...] = (1.0, 0.0)
+    poles: tuple[complex, ...] | None = (complex(-21.0, 0.743), complex(-21.0, -0.743))
+    km: tuple[float, ...] | None = None
     input_channel: InputChannel = field(default_factory=InputChannel)
     unmodeled: Unmodeled | None = None
     nonlinearity: str = "paper1"
-    nonlinearity_weights: tuple | None = None
+    nonlinearity_weights: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         _set(self, "A", _floats(self.A, "plant.A", 2))
@@ -228,7 +229,7 @@ class Plant:
         """Plant order."""
         return len(self.b)
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         nl = _signal_core(self.nonlinearity, NONLINEARITY_KINDS)
         if self.nonlinearity == "linear":
             nl["weights"] = list(self.nonlinearity_weights or ())
@@ -255,13 +256,13 @@ class L1Settings:
     """
 
     gamma: float = 1e6
-    Q: tuple | None = None
-    omega_bounds: tuple = (0.1, 10.0)
+    Q: tuple[tuple[float, ...], ...] | None = None
+    omega_bounds: tuple[float, float] = (0.1, 10.0)
     theta_bound: float = 10.0
     sigma_bound: float = 100.0
     eps: float = 0.1
-    filter_num: tuple = (1.0,)
-    filter_den: tuple = (1.0, 0.0)
+    filter_num: tuple[float, ...] = (1.0,)
+    filter_den: tuple[float, ...] = (1.0, 0.0)
 
     def __post_init__(self) -> None:
         _normalise_numbers(self, "l1.", ("gamma", "theta_bound", "sigma_bound", "eps"))
@@ -277,7 +278,7 @@ class L1Settings:
         _set(self, "filter_num", _floats(self.filter_num, "l1.filter_num", 1))
         _set(self, "filter_den", _floats(self.filter_den, "l1.filter_den", 1))
 
-    def to_core(self, n: int) -> dict:
+    def to_core(self, n: int) -> dict[str, Any]:
         q = self.Q if self.Q is not None else tuple(np.eye(n).tolist())
         return {
             "gamma": self.gamma,
@@ -309,7 +310,7 @@ class GainScheduleSettings:
     def __post_init__(self) -> None:
         _normalise_numbers(self, "schedule.", ("k_fixed", "kp", "kd", "ke", "gain_period"))
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
 
@@ -356,7 +357,7 @@ class Integrator:
         if self.startup_time is not None:
             _set(self, "startup_time", number(self.startup_time, "integrator.startup_time"))
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
 
@@ -381,6 +382,9 @@ class Scenario:
     gamma1: float = 1.0
     gamma2: float = 1e-3
     integrator: Integrator = field(default_factory=Integrator)
+    #: The compiled core model, set per instance in ``__post_init__``; declared as a
+    #: ``ClassVar`` so that it stays out of the fields (``asdict``, ``==``, pickling).
+    _model: ClassVar[_core.Model]
 
     def __post_init__(self) -> None:
         for name, cls in (
@@ -393,23 +397,24 @@ class Scenario:
             if not isinstance(getattr(self, name), cls):
                 raise ConfigError(f"{name}: expected a {cls.__name__}", field=name)
         _normalise_numbers(self, "", ("t_end", "dt", "sample_dt", "gamma1", "gamma2"))
-        _set(self, "_model", _core.Model(self.to_core()))
+        # to_core() has the layout of the core's ModelSpec; the core checks its values.
+        _set(self, "_model", _core.Model(cast("_core.ModelSpec", self.to_core())))
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[Scenario], tuple[Any, ...]]:
         # The compiled model is rebuilt (and re-validated) on unpickling.
         return (self.__class__, tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
 
     @property
-    def model(self):
+    def model(self) -> _core.Model:
         """The validated core model (designed ``km``, ``Am``, ``P``, ``kg``)."""
-        return self._model  # type: ignore[attr-defined]
+        return self._model
 
     @property
     def n_samples(self) -> int:
         """Number of samples over the horizon, ``t = 0`` included."""
         return int(self.model.n_samples)
 
-    def to_core(self) -> dict:
+    def to_core(self) -> dict[str, Any]:
         """The plain-data layout the Rust core reads."""
         return {
             "plant": self.plant.to_core(),
@@ -424,25 +429,27 @@ class Scenario:
             "gamma2": self.gamma2,
         }
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """A JSON-friendly description (complex poles as ``[re, im]``)."""
         d = self.to_core()
         d["name"] = self.name
         return d
 
     @classmethod
-    def from_toml(cls, path) -> Scenario:
+    def from_toml(cls, path: str | os.PathLike[str]) -> Scenario:
         """Reads the scenario of an experiment file (its ``[fuzzy]`` and ``[pso]``
         sections, if any, are checked too: see :func:`fuzzy_l1.load_experiment`). Errors
         name the file and the key."""
-        return _FILE_FORMAT["read"](path)
+        scenario: Scenario = _FILE_FORMAT["read"](path)
+        return scenario
 
-    def to_toml(self, path=None) -> str:
+    def to_toml(self, path: str | os.PathLike[str] | None = None) -> str:
         """The scenario as TOML text, written to ``path`` when given;
         ``Scenario.from_toml`` of it gives an equal scenario."""
-        return _FILE_FORMAT["write"](self, path)
+        text: str = _FILE_FORMAT["write"](self, path)
+        return text
 
-    def describe(self) -> dict:
+    def describe(self) -> dict[str, Any]:
         """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``."""
         m = self.model
         return {
