@@ -236,7 +236,7 @@ def _as_output_terms(obj: OutputMfsLike) -> tuple[list[_TermSpec], tuple[float, 
     """``(label, kind, params)`` terms and the universe of an output-MF description: a
     FuzzyGain, an OptimizeResult, 9 paper parameters or a ``(5, 3)`` triangle array."""
     if isinstance(obj, FuzzyGain):
-        terms = [(t.label, t.kind, t.params) for t in obj.output.terms]
+        terms: list[_TermSpec] = [(t.label, t.kind, t.params) for t in obj.output.terms]
         return terms, obj.output.universe
     if isinstance(obj, dict):  # an OptimizeResult: prefer its stored MFs
         obj = obj["output_mfs"] if obj.get("output_mfs") is not None else obj["x"]
@@ -249,8 +249,10 @@ def _as_output_terms(obj: OutputMfsLike) -> tuple[list[_TermSpec], tuple[float, 
             field="params",
         )
     labels = PAPER_TERMS if len(arr) == 5 else [f"T{i}" for i in range(len(arr))]
-    terms = [(lab, "triangle", tuple(row)) for lab, row in zip(labels, arr, strict=True)]
-    return terms, (0.0, max(PAPER_OUTPUT_UNIVERSE[1], float(arr.max())))
+    rows: list[_TermSpec] = [
+        (lab, "triangle", tuple(row)) for lab, row in zip(labels, arr, strict=True)
+    ]
+    return rows, (0.0, max(PAPER_OUTPUT_UNIVERSE[1], float(arr.max())))
 
 
 def plot_output_mfs(

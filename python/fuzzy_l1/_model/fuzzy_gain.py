@@ -3,13 +3,17 @@ the Rust engine (exact centroid for piecewise-linear sets)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any, Literal, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .._checks import check_int, number, real_array
+from .._checks import FloatArray, check_int, number, real_array
 from .._interop import read_fis, read_fll, write_fis, write_fll
+from .._interop._describe import Description
 from .._interop.convert import compile_from_file, gain_description, gain_from_description
 from .._limits import MAX_EVAL_POINTS, MAX_SURFACE_N
 from .._native import _core
@@ -57,7 +61,7 @@ class Term:
 
     label: str
     kind: str
-    params: tuple
+    params: tuple[float, ...]
 
     def __post_init__(self) -> None:
         if self.kind not in TERM_KINDS:
@@ -81,8 +85,8 @@ class FuzzyVariable:
     """A linguistic variable on ``universe = (lo, hi)`` with its terms."""
 
     name: str
-    universe: tuple
-    terms: tuple
+    universe: tuple[float, float]
+    terms: tuple[Term, ...]
 
     def __post_init__(self) -> None:
         # Numbers only; the core checks there are two, ordered (naming the input).
@@ -106,12 +110,14 @@ class FuzzyVariable:
                 field=field,
             ) from None
 
-    def to_core(self) -> dict:
-        return {
+    def to_core(self) -> _core.VariableSpec:
+        """The plain layout the core reads (term kinds are checked by :class:`Term`)."""
+        spec = {
             "name": self.name,
             "universe": list(self.universe),
             "terms": [(t.label, t.kind, list(t.params)) for t in self.terms],
         }
+        return cast("_core.VariableSpec", spec)
 
 
 @dataclass(frozen=True)
@@ -121,17 +127,19 @@ class FuzzyRule:
     antecedents with the OR operator instead; ``negated[i]`` true reads input ``i``'s
     term as ``NOT term`` (empty: none negated)."""
 
-    antecedents: tuple
+    antecedents: tuple[str | None, ...]
     consequent: str
     weight: float = 1.0
     connective: str = "and"
-    negated: tuple = ()
+    negated: tuple[bool, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "weight", number(self.weight, "fuzzy.rules.weight"))
 
 
-def table_rules(table, rows, cols) -> tuple[FuzzyRule, ...]:
+def table_rules(
+    table: Iterable[Iterable[str]], rows: Sequence[str], cols: Sequence[str]
+) -> tuple[FuzzyRule, ...]:
     """The rules of a two-input table of output labels: ``table[i][j]`` is the output for
     ``inputs[1]`` = ``rows[i]`` and ``inputs[0]`` = ``cols[j]`` (no checks: callers check
     the shape and the labels with errors in their own terms)."""
@@ -161,7 +169,7 @@ class FuzzyGain:
         self,
         inputs: Sequence[FuzzyVariable],
         output: FuzzyVariable,
-        rules,
+        rules: Iterable[FuzzyRule] | Iterable[Sequence[str]],
         *,
         and_op: str = "min",
         implication: str = "min",
@@ -177,7 +185,7 @@ class FuzzyGain:
                 "fuzzy: inputs and output must be FuzzyVariable objects", field="fuzzy.inputs"
             )
         self.rules = self._normalise_rules(rules)
-        self.operators = {
+        self.operators: dict[str, Any] = {
             "and_op": and_op,
             "implication": implication,
             "aggregation": aggregation,
@@ -185,7 +193,7 @@ class FuzzyGain:
             "resolution": check_int(resolution, "fuzzy.resolution", 2),
             "or_op": or_op,
         }
-        self.params: np.ndarray | None = None
+        self.params: FloatArray | None = None
         core_rules = [
             (
                 [
@@ -197,7 +205,11 @@ class FuzzyGain:
             )
             for r, rule in enumerate(self.rules)
         ]
-        logic = [(r.connective, [bool(n) for n in r.negated]) for r in self.rules]
+        # The core checks each connective is "and" or "or", naming the rule.
+        logic = [
+            (cast(Literal["and", "or"], r.connective), [bool(n) for n in r.negated])
+            for r in self.rules
+        ]
         self.system = _core.FuzzySystem(
             [v.to_core() for v in self.inputs],
             self.output.to_core(),
@@ -206,8 +218,10 @@ class FuzzyGain:
             **self.operators,
         )
 
-    def _normalise_rules(self, rules) -> tuple[FuzzyRule, ...]:
-        rules = list(rules)
+    def _normalise_rules(
+        self, given: Iterable[FuzzyRule] | Iterable[Sequence[str]]
+    ) -> tuple[FuzzyRule, ...]:
+        rules: list[Any] = list(given)
         if rules and all(isinstance(r, FuzzyRule) for r in rules):
             for i, r in enumerate(rules):
                 if len(r.antecedents) != len(self.inputs):
@@ -233,7 +247,7 @@ class FuzzyGain:
         return table_rules(rules, rows, cols)
 
     @classmethod
-    def paper(cls, params=None) -> FuzzyGain:
+    def paper(cls, params: ArrayLike | None = None) -> FuzzyGain:
         """The paper's controller (docs/MODEL.md §3–4) with the 9 output-MF parameters ``params``
         (default: the hand-picked reference set). Raises if outside ``PAPER_BOUNDS``."""
         p = PAPER_REFERENCE_PARAMS if params is None else params
@@ -252,7 +266,7 @@ class FuzzyGain:
         de = FuzzyVariable("de", PAPER_INPUT_UNIVERSE, terms)
         out = FuzzyVariable("k", PAPER_OUTPUT_UNIVERSE, out_terms)
         # Rules listed in term order (Z … VL) of de, then of e, as a table in term order.
-        order = {lab: i for i, lab in enumerate(PAPER_TERMS)}
+        order: dict[str | None, int] = {lab: i for i, lab in enumerate(PAPER_TERMS)}
         rules = table_rules(PAPER_RULE_TABLE, PAPER_ORDER, PAPER_ORDER)
         gain = cls.__new__(cls)
         gain.inputs = (e, de)
@@ -268,40 +282,42 @@ class FuzzyGain:
         gain.params.setflags(write=False)
         return gain
 
-    def description(self) -> dict:
+    def description(self) -> Description:
         """The neutral description the file codecs read and write (layout in
         ``fuzzy_l1._interop._describe``)."""
         return gain_description(self)
 
     @classmethod
-    def from_description(cls, desc: dict, output: str | None = None) -> FuzzyGain:
+    def from_description(cls, desc: Description, output: str | None = None) -> FuzzyGain:
         """The schedule of output ``output`` (a name; optional when there is one) of a
         description. Rules that do not act on that output are left out: Mamdani outputs
         do not interact, so the gain is the same as the full system's."""
         return gain_from_description(cls, desc, output, (Term, FuzzyVariable, FuzzyRule))
 
-    def to_fis(self, path, overwrite: bool = False) -> None:
+    def to_fis(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
         """Writes a MATLAB/Octave ``.fis`` file (refuses to replace a file unless
         ``overwrite``)."""
         write_fis(self.description(), path, overwrite)
 
     @classmethod
-    def from_fis(cls, path, output: str | None = None) -> FuzzyGain:
+    def from_fis(cls, path: str | os.PathLike[str], output: str | None = None) -> FuzzyGain:
         """Reads a Mamdani ``.fis`` file; ``output`` names the output to schedule with."""
         return cls._from_file(read_fis(path), path, output)
 
-    def to_fll(self, path, overwrite: bool = False) -> None:
+    def to_fll(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
         """Writes a fuzzylite ``.fll`` file (refuses to replace a file unless
         ``overwrite``)."""
         write_fll(self.description(), path, overwrite)
 
     @classmethod
-    def from_fll(cls, path, output: str | None = None) -> FuzzyGain:
+    def from_fll(cls, path: str | os.PathLike[str], output: str | None = None) -> FuzzyGain:
         """Reads a Mamdani ``.fll`` file; ``output`` names the output to schedule with."""
         return cls._from_file(read_fll(path), path, output)
 
     @classmethod
-    def _from_file(cls, desc: dict, path, output: str | None) -> FuzzyGain:
+    def _from_file(
+        cls, desc: Description, path: str | os.PathLike[str], output: str | None
+    ) -> FuzzyGain:
         return compile_from_file(cls, desc, path, output, (Term, FuzzyVariable, FuzzyRule))
 
     @property
@@ -317,7 +333,7 @@ class FuzzyGain:
             )
         return self.system.evaluate([number(v, f"inputs[{i}]") for i, v in enumerate(inputs)])
 
-    def evaluate_many(self, points) -> np.ndarray:
+    def evaluate_many(self, points: ArrayLike) -> FloatArray:
         """Gains for each row of ``points`` (shape ``(m, n_inputs)``, ``m`` at most
         ``MAX_EVAL_POINTS``); NaN where no rule fires."""
         size = int(np.size(points)) if isinstance(points, np.ndarray) else None
@@ -338,25 +354,26 @@ class FuzzyGain:
             )
         return np.asarray(self.system.evaluate_many(arr))
 
-    def surface(self, n: int = 101) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def surface(self, n: int = 101) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Control surface of a two-input system on an ``n × n`` grid over the input
         universes: ``(X0, X1, K)``, each of shape ``(n, n)`` (``indexing="xy"``);
         ``2 <= n <= MAX_SURFACE_N``."""
         if len(self.inputs) != 2:
             raise ConfigError("surface: needs a two-input system", field="inputs")
         n = check_int(n, "n", 2, MAX_SURFACE_N)
-        a = np.linspace(*self.inputs[0].universe, n)
-        b = np.linspace(*self.inputs[1].universe, n)
+        (lo0, hi0), (lo1, hi1) = self.inputs[0].universe, self.inputs[1].universe
+        a = np.linspace(lo0, hi0, n)
+        b = np.linspace(lo1, hi1, n)
         x0, x1 = np.meshgrid(a, b)
         k = self.evaluate_many(np.column_stack([x0.ravel(), x1.ravel()]))
         return x0, x1, k.reshape(x0.shape)
 
     @property
-    def output_mfs(self) -> np.ndarray:
+    def output_mfs(self) -> FloatArray:
         """Output term parameters, one row per term (triangles: shape ``(n_terms, 3)``)."""
         return np.array([t.params for t in self.output.terms])
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Callable[..., FuzzyGain], tuple[Any, ...]]:
         if self.params is not None:
             return (FuzzyGain.paper, (self.params.tolist(),))
         return (_rebuild, (self.inputs, self.output, self.rules, self.operators))
@@ -370,5 +387,10 @@ class FuzzyGain:
         )
 
 
-def _rebuild(inputs, output, rules, operators) -> FuzzyGain:
+def _rebuild(
+    inputs: Sequence[FuzzyVariable],
+    output: FuzzyVariable,
+    rules: Sequence[FuzzyRule],
+    operators: dict[str, Any],
+) -> FuzzyGain:
     return FuzzyGain(inputs, output, rules, **operators)
