@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TypeAlias, cast
 
@@ -155,7 +156,7 @@ def validate_variable(
     var: Variable,
     path: str,
     head: int | None,
-    keys: dict[str, tuple[int | None, str]],
+    keys: Mapping[str, tuple[int | None, str]],
     key: str,
 ) -> None:
     """Compiles ``var`` alone in the core so that a bad shape (unordered triangle,

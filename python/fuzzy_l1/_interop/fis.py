@@ -10,7 +10,10 @@ and ``connection`` 1 for AND, 2 for OR. Lines starting with ``%`` or ``#`` are c
 
 from __future__ import annotations
 
+import os
 import re
+from collections.abc import Collection
+from typing import Any, TypeAlias
 
 from ..errors import FuzzyFileError
 from ._describe import (
@@ -18,6 +21,8 @@ from ._describe import (
     MAX_TERMS,
     MAX_VARIABLES,
     PARAM_COUNT,
+    Description,
+    Variable,
     check_description,
     finite,
     fmt,
@@ -50,25 +55,34 @@ _RULE_LINE = re.compile(r"^([^,]*),([^(]*)\(([^)]*)\)\s*:\s*(\S+)\s*$")
 _RESOLUTION_TAG = "% fuzzy_l1.resolution="
 _SECTION = re.compile(r"^\[(System|Input(\d+)|Output(\d+)|Rules)\]\s*$")
 
+#: ``(line number, text)`` of a line; a section's lines, its header first; a value with
+#: the number of its line; the keys of a section.
+_Line: TypeAlias = tuple[int, str]
+_Sections: TypeAlias = dict[str, list[_Line]]
+_Item: TypeAlias = tuple[str, int]
+_Keys: TypeAlias = dict[str, _Item]
+#: One term as a description holds it: ``(label, kind, params)``.
+_Term: TypeAlias = tuple[str, str, list[float]]
+
 
 class _Ctx:
     """File name for error messages."""
 
-    def __init__(self, name: str):
+    def __init__(self, name: str) -> None:
         self.name = name
 
     def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
         return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
 
 
-def read_fis(path) -> dict:
+def read_fis(path: str | os.PathLike[str]) -> Description:
     """Reads a Mamdani ``.fis`` file into a description; every construct it cannot
     represent exactly raises :class:`~fuzzy_l1.errors.FuzzyFileError`."""
     text, name = read_text(path)
     return loads_fis(text, name)
 
 
-def loads_fis(text: str, name: str = "<string>") -> dict:
+def loads_fis(text: str, name: str = "<string>") -> Description:
     """Like :func:`read_fis`, from text; ``name`` is used in error messages."""
     ctx = _Ctx(name)
     sections = _split_sections(text, ctx)
@@ -84,11 +98,11 @@ def loads_fis(text: str, name: str = "<string>") -> dict:
     for key in _SYSTEM_KEYS:
         if key not in sysd:
             raise ctx.err(sys_line, f"System.{key}", "missing")
-    counts = {}
+    counts: dict[str, int] = {}
     for key, top in (("NumInputs", MAX_VARIABLES), ("NumOutputs", MAX_VARIABLES)):
         counts[key] = _count(sysd[key], ctx, f"System.{key}", 1, top)
     n_rules = _count(sysd["NumRules"], ctx, "System.NumRules", 0, MAX_RULES)
-    desc = {
+    desc: Description = {
         "name": _quoted(sysd["Name"], ctx, "System.Name"),
         "and_op": _method(sysd, "AndMethod", _AND, ctx),
         "or_op": _method(sysd, "OrMethod", _OR, ctx),
@@ -123,9 +137,9 @@ def _resolution(text: str, ctx: _Ctx) -> int:
     return 1001
 
 
-def _split_sections(text: str, ctx: _Ctx) -> dict:
-    sections: dict = {}
-    current = None
+def _split_sections(text: str, ctx: _Ctx) -> _Sections:
+    sections: _Sections = {}
+    current: str | None = None
     for no, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
         if not line or line[0] in "%#":
@@ -147,8 +161,10 @@ def _split_sections(text: str, ctx: _Ctx) -> dict:
     return sections
 
 
-def _keys(lines, ctx: _Ctx, section: str, allowed) -> tuple[dict, int]:
-    out: dict = {}
+def _keys(
+    lines: list[_Line], ctx: _Ctx, section: str, allowed: Collection[str]
+) -> tuple[_Keys, int]:
+    out: _Keys = {}
     for no, line in lines[1:]:
         if "=" not in line:
             raise ctx.err(no, section, f"expected key=value, got {line[:40]!r}")
@@ -161,14 +177,14 @@ def _keys(lines, ctx: _Ctx, section: str, allowed) -> tuple[dict, int]:
     return out, lines[0][0]
 
 
-def _quoted(item, ctx: _Ctx, key: str) -> str:
+def _quoted(item: _Item, ctx: _Ctx, key: str) -> str:
     value, no = item
     if len(value) < 2 or value[0] != "'" or value[-1] != "'" or "'" in value[1:-1]:
         raise ctx.err(no, key, f"expected a quoted string, got {value[:40]!r}")
     return value[1:-1]
 
 
-def _count(item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
+def _count(item: _Item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
     value, no = item
     if not re.fullmatch(r"\d+", value):
         raise ctx.err(no, key, f"expected a whole number, got {value[:40]!r}")
@@ -178,7 +194,7 @@ def _count(item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
     return n
 
 
-def _method(sysd: dict, key: str, table: dict, ctx: _Ctx) -> str:
+def _method(sysd: _Keys, key: str, table: dict[str, str], ctx: _Ctx) -> str:
     name = _quoted(sysd[key], ctx, f"System.{key}")
     if name not in table:
         raise ctx.err(
@@ -189,7 +205,7 @@ def _method(sysd: dict, key: str, table: dict, ctx: _Ctx) -> str:
     return table[name]
 
 
-def _variable(sections: dict, sec: str, ctx: _Ctx) -> dict:
+def _variable(sections: _Sections, sec: str, ctx: _Ctx) -> Variable:
     if sec not in sections:
         raise ctx.err(None, sec, "missing section")
     d, head = _keys(sections[sec], ctx, sec, ("Name", "Range", "NumMFs", "MF"))
@@ -206,8 +222,8 @@ def _variable(sections: dict, sec: str, ctx: _Ctx) -> dict:
     if not lo < hi:
         raise ctx.err(rno, f"{sec}.Range", f"[{lo}, {hi}] must have lo < hi")
     n_mfs = _count(d["NumMFs"], ctx, f"{sec}.NumMFs", 1, MAX_TERMS)
-    terms = []
-    labels = set()
+    terms: list[_Term] = []
+    labels: set[str] = set()
     for j in range(1, n_mfs + 1):
         key = f"MF{j}"
         if key not in d:
@@ -221,13 +237,17 @@ def _variable(sections: dict, sec: str, ctx: _Ctx) -> dict:
     ]
     if extra:
         raise ctx.err(d[extra[0]][1], f"{sec}.{extra[0]}", f"beyond NumMFs={n_mfs}")
-    var = {"name": _quoted(d["Name"], ctx, f"{sec}.Name"), "universe": [lo, hi], "terms": terms}
+    var: Variable = {
+        "name": _quoted(d["Name"], ctx, f"{sec}.Name"),
+        "universe": [lo, hi],
+        "terms": terms,
+    }
     keys = {t[0]: (d[f"MF{j + 1}"][1], f"{sec}.MF{j + 1}") for j, t in enumerate(terms)}
     validate_variable(var, ctx.name, rno, keys, sec)
     return var
 
 
-def _mf(item, ctx: _Ctx, key: str) -> tuple:
+def _mf(item: _Item, ctx: _Ctx, key: str) -> _Term:
     value, no = item
     m = _MF_LINE.match(f"MF0={value}")
     if m is None:
@@ -247,12 +267,12 @@ def _mf(item, ctx: _Ctx, key: str) -> tuple:
     return (label, kind, params)
 
 
-def _rules(lines, desc: dict, n_rules: int, ctx: _Ctx) -> list:
+def _rules(lines: list[_Line], desc: Description, n_rules: int, ctx: _Ctx) -> list[dict[str, Any]]:
     body = lines[1:]
     if len(body) != n_rules:
         no = body[-1][0] if body else lines[0][0]
         raise ctx.err(no, "Rules", f"{len(body)} rule lines, NumRules={n_rules}")
-    rules = []
+    rules: list[dict[str, Any]] = []
     for r, (no, line) in enumerate(body):
         key = f"Rules[{r + 1}]"
         m = _RULE_LINE.match(line)
@@ -281,11 +301,13 @@ def _rules(lines, desc: dict, n_rules: int, ctx: _Ctx) -> list:
     return rules
 
 
-def _indices(text: str, variables: list, ctx: _Ctx, no: int, key: str) -> list:
+def _indices(
+    text: str, variables: list[Variable], ctx: _Ctx, no: int, key: str
+) -> list[tuple[int | None, bool]]:
     parts = text.split()
     if len(parts) != len(variables):
         raise ctx.err(no, key, f"{len(parts)} entries for {len(variables)} variables")
-    out = []
+    out: list[tuple[int | None, bool]] = []
     for i, (p, var) in enumerate(zip(parts, variables, strict=True)):
         if not re.fullmatch(r"-?\d+", p):
             raise ctx.err(
@@ -302,7 +324,7 @@ def _indices(text: str, variables: list, ctx: _Ctx, no: int, key: str) -> list:
     return out
 
 
-def dumps_fis(desc: dict) -> str:
+def dumps_fis(desc: Description) -> str:
     """The ``.fis`` text of a description (numbers written to round-trip exactly)."""
     check_description(desc)
     inv = {
@@ -368,7 +390,7 @@ def _name(name: str) -> str:
     return name
 
 
-def _dump_variable(var: dict, sec: str, notes: list) -> list:
+def _dump_variable(var: Variable, sec: str, notes: list[str]) -> list[str]:
     lo, hi = var["universe"]
     lines = [
         f"[{sec}]",
@@ -394,7 +416,7 @@ def _dump_variable(var: dict, sec: str, notes: list) -> list:
     return lines
 
 
-def _vertical_inside(mtype: str, p: list) -> bool:
+def _vertical_inside(mtype: str, p: list[float]) -> bool:
     """Whether a written trimf / trapmf still has a side of zero width."""
     if mtype == "trimf":
         return not p[0] < p[1] < p[2]
@@ -403,7 +425,7 @@ def _vertical_inside(mtype: str, p: list) -> bool:
     return False
 
 
-def _fis_mf(kind: str, p: list, lo: float, hi: float) -> tuple[str, list]:
+def _fis_mf(kind: str, p: list[float], lo: float, hi: float) -> tuple[str, list[float]]:
     """MATLAB name and parameters; a shoulder at the end of the range gets its outer
     foot moved outside the range, which changes nothing on the range."""
     if kind == "gaussian":
@@ -425,7 +447,7 @@ def _fis_mf(kind: str, p: list, lo: float, hi: float) -> tuple[str, list]:
     return kind, p
 
 
-def write_fis(desc: dict, path, overwrite: bool = False) -> None:
+def write_fis(desc: Description, path: str | os.PathLike[str], overwrite: bool = False) -> None:
     """Writes :func:`dumps_fis` to ``path``; an existing file only with ``overwrite``."""
     write_text(path, dumps_fis(desc), overwrite)
 
