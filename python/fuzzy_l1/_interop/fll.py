@@ -9,13 +9,18 @@ indented ``key: value`` lines (``range``, ``term: <label> <Class> <params…>``,
 
 from __future__ import annotations
 
+import os
 import re
+from collections.abc import Collection
+from typing import Any, TypeAlias
 
 from ..errors import FuzzyFileError
 from ._describe import (
     MAX_RULES,
     MAX_TERMS,
     MAX_VARIABLES,
+    Description,
+    Variable,
     check_description,
     finite,
     fmt,
@@ -24,6 +29,15 @@ from ._describe import (
     validate_variable,
     write_text,
 )
+
+#: ``(key, value, line)`` of an indented line; ``(kind, name, line, body)`` of a block;
+#: the values of a block's keys with their lines; one term ``(label, kind, params)``;
+#: an output's ``(aggregation, defuzzifier, resolution)``.
+_Entry: TypeAlias = tuple[str, str, int]
+_Block: TypeAlias = tuple[str, str, int, list[_Entry]]
+_Keys: TypeAlias = dict[str, tuple[str, int]]
+_Term: TypeAlias = tuple[str, str, list[float]]
+_Settings: TypeAlias = tuple[str, str, int]
 
 # (fuzzylite class, description kind, number of parameters, fll order -> description order)
 _TERMS = {
@@ -95,23 +109,23 @@ _BLOCK_KEYS = {
 
 
 class _Ctx:
-    def __init__(self, name: str):
+    def __init__(self, name: str) -> None:
         self.name = name
 
     def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
         return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
 
 
-def read_fll(path) -> dict:
+def read_fll(path: str | os.PathLike[str]) -> Description:
     """Reads a Mamdani ``.fll`` file into a description; every construct it cannot
     represent exactly raises :class:`~fuzzy_l1.errors.FuzzyFileError`."""
     text, name = read_text(path)
     return loads_fll(text, name)
 
 
-def _blocks(text: str, ctx: _Ctx) -> list:
+def _blocks(text: str, ctx: _Ctx) -> list[_Block]:
     """``[(kind, name, line, [(key, value, line)])]`` in file order."""
-    blocks: list = []
+    blocks: list[_Block] = []
     for no, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].rstrip()
         if not line.strip():
@@ -136,7 +150,7 @@ def _blocks(text: str, ctx: _Ctx) -> list:
     return blocks
 
 
-def loads_fll(text: str, name: str = "<string>") -> dict:
+def loads_fll(text: str, name: str = "<string>") -> Description:
     """Like :func:`read_fll`, from text; ``name`` is used in error messages."""
     ctx = _Ctx(name)
     blocks = _blocks(text, ctx)
@@ -148,9 +162,9 @@ def loads_fll(text: str, name: str = "<string>") -> dict:
         key, _, no = engines[0][3][0]
         if key != "description":
             raise ctx.err(no, f"Engine.{key}", "unknown key")
-    desc = {"name": engines[0][1], "inputs": [], "outputs": [], "notes": []}
-    out_settings = []
-    seen = set()
+    desc: Description = {"name": engines[0][1], "inputs": [], "outputs": [], "notes": []}
+    out_settings: list[tuple[str, int, _Settings]] = []
+    seen: set[str] = set()
     for kind, vname, no, body in blocks:
         if kind in ("InputVariable", "OutputVariable"):
             if vname in seen:
@@ -179,8 +193,8 @@ def loads_fll(text: str, name: str = "<string>") -> dict:
     return desc
 
 
-def _single(body, keys, ctx: _Ctx, owner: str) -> dict:
-    out: dict = {}
+def _single(body: list[_Entry], keys: Collection[str], ctx: _Ctx, owner: str) -> _Keys:
+    out: _Keys = {}
     for key, value, no in body:
         if key not in keys:
             raise ctx.err(no, f"{owner}.{key}", "unknown key")
@@ -192,7 +206,9 @@ def _single(body, keys, ctx: _Ctx, owner: str) -> dict:
     return out
 
 
-def _variable(kind: str, vname: str, head: int, body, ctx: _Ctx):
+def _variable(
+    kind: str, vname: str, head: int, body: list[_Entry], ctx: _Ctx
+) -> tuple[Variable, _Settings | None]:
     if not _NAME.fullmatch(vname) or vname in _RESERVED:
         raise ctx.err(head, kind, f"{vname!r} is not a valid variable name")
     d = _single(body, _VAR_KEYS, ctx, vname)
@@ -207,8 +223,8 @@ def _variable(kind: str, vname: str, head: int, body, ctx: _Ctx):
     lo, hi = (finite(p, where, f"{vname}.range") for p in parts)
     if not lo < hi:
         raise ctx.err(d["range"][1], f"{vname}.range", f"[{lo}, {hi}] must have lo < hi")
-    terms = []
-    term_lines = {}
+    terms: list[_Term] = []
+    term_lines: dict[str, tuple[int | None, str]] = {}
     for key, value, no in body:
         if key == "term":
             if len(terms) >= MAX_TERMS:
@@ -219,7 +235,7 @@ def _variable(kind: str, vname: str, head: int, body, ctx: _Ctx):
                 raise ctx.err(no, f"{vname}.term", f"duplicate term {terms[-1][0]!r}")
     if not terms:
         raise ctx.err(head, f"{vname}.term", "no terms")
-    var = {"name": vname, "universe": [lo, hi], "terms": terms}
+    var: Variable = {"name": vname, "universe": [lo, hi], "terms": terms}
     validate_variable(var, ctx.name, head, term_lines, vname)
     if kind == "InputVariable":
         for key in ("aggregation", "defuzzifier", "default", "lock-previous"):
@@ -229,7 +245,7 @@ def _variable(kind: str, vname: str, head: int, body, ctx: _Ctx):
     return var, _output_settings(vname, head, d, ctx)
 
 
-def _output_settings(vname: str, head: int, d: dict, ctx: _Ctx) -> tuple:
+def _output_settings(vname: str, head: int, d: _Keys, ctx: _Ctx) -> _Settings:
     for key, ok in (("default", ("nan",)), ("lock-previous", ("false",))):
         if key in d and d[key][0] not in ok:
             raise ctx.err(d[key][1], f"{vname}.{key}", f"only {ok[0]} is supported")
@@ -262,7 +278,7 @@ def _output_settings(vname: str, head: int, d: dict, ctx: _Ctx) -> tuple:
     return _AGG[agg], _DEFUZZ[parts[0]], resolution
 
 
-def _term(value: str, no: int, vname: str, ctx: _Ctx) -> tuple:
+def _term(value: str, no: int, vname: str, ctx: _Ctx) -> _Term:
     parts = value.split()
     key = f"{vname}.term"
     if len(parts) < 2:
@@ -283,7 +299,7 @@ def _term(value: str, no: int, vname: str, ctx: _Ctx) -> tuple:
     return (label, kind, [params[i] for i in order])
 
 
-def _rule_block(block, desc: dict, ctx: _Ctx) -> None:
+def _rule_block(block: _Block, desc: Description, ctx: _Ctx) -> None:
     _, _, head, body = block
     d = _single(body, _BLOCK_KEYS, ctx, "RuleBlock")
     if "enabled" in d and d["enabled"][0] != "true":
@@ -315,7 +331,7 @@ def _rule_block(block, desc: dict, ctx: _Ctx) -> None:
     desc["rules"] = [_rule(text, no, r, desc, ctx) for r, (text, no) in enumerate(rules)]
 
 
-def _rule(text: str, no: int, r: int, desc: dict, ctx: _Ctx) -> dict:
+def _rule(text: str, no: int, r: int, desc: Description, ctx: _Ctx) -> dict[str, Any]:
     key = f"RuleBlock.rule[{r + 1}]"
     tokens = text.split()
     if len(tokens) < 2 or tokens[0] != "if" or "then" not in tokens:
@@ -335,7 +351,7 @@ def _rule(text: str, no: int, r: int, desc: dict, ctx: _Ctx) -> dict:
     props, conns = _propositions(tokens[1:then], ctx, no, f"{key}.if", allow_not=True)
     if len(set(conns)) > 1:
         raise ctx.err(no, f"{key}.if", "mixing 'and' and 'or' in one rule is not supported")
-    ante: list = [None] * len(names)
+    ante: list[int | None] = [None] * len(names)
     neg = [False] * len(names)
     for var, term, negated in props:
         i = _lookup(var, names, ctx, no, f"{key}.if")
@@ -349,7 +365,7 @@ def _rule(text: str, no: int, r: int, desc: dict, ctx: _Ctx) -> dict:
     cprops, cconns = _propositions(cons_tokens, ctx, no, f"{key}.then", allow_not=False)
     if any(c != "and" for c in cconns):
         raise ctx.err(no, f"{key}.then", "consequents must be joined by 'and'")
-    cons: list = [None] * len(outs)
+    cons: list[int | None] = [None] * len(outs)
     for var, term, _ in cprops:
         i = _lookup(var, outs, ctx, no, f"{key}.then")
         if cons[i] is not None:
@@ -364,8 +380,11 @@ def _rule(text: str, no: int, r: int, desc: dict, ctx: _Ctx) -> dict:
     }
 
 
-def _propositions(tokens, ctx: _Ctx, no: int, key: str, allow_not: bool):
-    props, conns = [], []
+def _propositions(
+    tokens: list[str], ctx: _Ctx, no: int, key: str, allow_not: bool
+) -> tuple[list[tuple[str, str, bool]], list[str]]:
+    props: list[tuple[str, str, bool]] = []
+    conns: list[str] = []
     i = 0
     while True:
         if i + 2 >= len(tokens) or tokens[i + 1] != "is":
@@ -389,20 +408,20 @@ def _propositions(tokens, ctx: _Ctx, no: int, key: str, allow_not: bool):
         i = j + 2
 
 
-def _lookup(var: str, names: list, ctx: _Ctx, no: int, key: str) -> int:
+def _lookup(var: str, names: list[str], ctx: _Ctx, no: int, key: str) -> int:
     if var not in names:
         raise ctx.err(no, key, f"unknown variable {var!r} (known: {', '.join(names)})")
     return names.index(var)
 
 
-def _term_index(var: dict, term: str, ctx: _Ctx, no: int, key: str) -> int:
+def _term_index(var: Variable, term: str, ctx: _Ctx, no: int, key: str) -> int:
     labels = [t[0] for t in var["terms"]]
     if term not in labels:
         raise ctx.err(no, key, f"{var['name']!r} has no term {term!r} (known: {', '.join(labels)})")
     return labels.index(term)
 
 
-def dumps_fll(desc: dict) -> str:
+def dumps_fll(desc: Description) -> str:
     """The ``.fll`` text of a description (numbers written to round-trip exactly)."""
     check_description(desc)
     inv = {
@@ -462,7 +481,7 @@ def dumps_fll(desc: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _dump_rule(rule: dict, desc: dict) -> str:
+def _dump_rule(rule: dict[str, Any], desc: Description) -> str:
     neg = rule["negated"] or [False] * len(desc["inputs"])
     props = [
         f"{var['name']} is {'not ' if n else ''}{var['terms'][t][0]}"
@@ -495,7 +514,7 @@ def _check_name(name: str) -> str:
     return name
 
 
-def write_fll(desc: dict, path, overwrite: bool = False) -> None:
+def write_fll(desc: Description, path: str | os.PathLike[str], overwrite: bool = False) -> None:
     """Writes :func:`dumps_fll` to ``path``; an existing file only with ``overwrite``."""
     write_text(path, dumps_fll(desc), overwrite)
 
