@@ -101,75 +101,59 @@ fn call(f: Func, a: Node) -> Node {
     Node::Call(f, Box::new(a))
 }
 
+/// A cap on the nodes the differentiation may create (copies of subtrees included), so
+/// that a derivative that cannot fit the limits is abandoned after bounded work.
+pub struct Budget {
+    left: usize,
+}
+
+/// The derivative would exceed its [`Budget`].
+#[derive(Debug)]
+pub struct OverBudget;
+
+impl Budget {
+    pub fn new(nodes: usize) -> Self {
+        Budget { left: nodes }
+    }
+
+    fn spend(&mut self, n: usize) -> Result<(), OverBudget> {
+        self.left = self.left.checked_sub(n).ok_or(OverBudget)?;
+        Ok(())
+    }
+
+    /// A copy of `n`, paid for before it is made.
+    fn copy(&mut self, n: &Node) -> Result<Node, OverBudget> {
+        self.spend(super::limits::measure(n).0)?;
+        Ok(n.clone())
+    }
+}
+
 /// `d node / dt`, simplified. Derivatives of `x`, `z`, `u` are taken as zero: only a
 /// reference (a function of `t` alone) is differentiated.
-pub fn d_dt(node: &Node) -> Node {
-    match node {
+pub fn d_dt(node: &Node, budget: &mut Budget) -> Result<Node, OverBudget> {
+    budget.spend(1)?;
+    Ok(match node {
         Node::Num(_) => num(0.0),
         Node::Var(Var::T) => num(1.0),
         Node::Var(_) => num(0.0),
-        Node::Neg(a) => neg(d_dt(a)),
+        Node::Neg(a) => neg(d_dt(a, budget)?),
         Node::Bin(op, a, b) => {
-            let (da, db) = (d_dt(a), d_dt(b));
-            let (a, b) = (a.as_ref().clone(), b.as_ref().clone());
-            match op {
-                BinOp::Add => add(da, db),
-                BinOp::Sub => sub(da, db),
-                BinOp::Mul => add(mul(da, b.clone()), mul(a, db)),
-                BinOp::Div => {
-                    // (a/b)' = a'/b − a b'/b²
-                    let first = div(da, b.clone());
-                    let second = div(mul(a, db), mul(b.clone(), b));
-                    sub(first, second)
-                }
-                BinOp::Pow => match (&b, is(&db, 0.0)) {
-                    (Node::Num(c), true) => {
-                        // (a^c)' = c a^(c−1) a'
-                        let c = *c;
-                        let power = if c - 1.0 == 1.0 {
-                            a.clone()
-                        } else {
-                            bin(BinOp::Pow, a.clone(), num(c - 1.0))
-                        };
-                        mul(mul(num(c), power), da)
-                    }
-                    _ => {
-                        // (a^b)' = a^b (b' log a + b a'/a)
-                        let whole = bin(BinOp::Pow, a.clone(), b.clone());
-                        let inner = add(mul(db, call(Func::Log, a.clone())), mul(b, div(da, a)));
-                        mul(whole, inner)
-                    }
-                },
-                BinOp::Min | BinOp::Max => {
-                    if is(&da, 0.0) && is(&db, 0.0) {
-                        return num(0.0);
-                    }
-                    let mean = mul(num(0.5), add(da.clone(), db.clone()));
-                    let half = mul(
-                        mul(num(0.5), call(Func::Sign, bin(BinOp::Sub, a, b))),
-                        sub(da, db),
-                    );
-                    if *op == BinOp::Min {
-                        sub(mean, half)
-                    } else {
-                        add(mean, half)
-                    }
-                }
-            }
+            let (da, db) = (d_dt(a, budget)?, d_dt(b, budget)?);
+            d_bin(*op, a, b, da, db, budget)?
         }
         Node::Call(f, a) => {
-            let da = d_dt(a);
+            let da = d_dt(a, budget)?;
             if is(&da, 0.0) {
-                return num(0.0);
+                return Ok(num(0.0));
             }
-            let a = a.as_ref().clone();
+            let a = budget.copy(a)?;
             let outer = match f {
                 Func::Sin => call(Func::Cos, a),
                 Func::Cos => neg(call(Func::Sin, a)),
                 // tan' = 1 + tan²
                 Func::Tan => {
                     let t = call(Func::Tan, a);
-                    add(num(1.0), mul(t.clone(), t))
+                    add(num(1.0), mul(budget.copy(&t)?, t))
                 }
                 Func::Exp => call(Func::Exp, a),
                 Func::Log => div(num(1.0), a),
@@ -177,11 +161,69 @@ pub fn d_dt(node: &Node) -> Node {
                 Func::Abs => call(Func::Sign, a),
                 Func::Tanh => {
                     let t = call(Func::Tanh, a);
-                    sub(num(1.0), mul(t.clone(), t))
+                    sub(num(1.0), mul(budget.copy(&t)?, t))
                 }
-                Func::Sign => return num(0.0),
+                Func::Sign => return Ok(num(0.0)),
             };
             mul(outer, da)
         }
-    }
+    })
+}
+
+/// The derivative of `a op b` from those of its operands.
+fn d_bin(
+    op: BinOp,
+    a: &Node,
+    b: &Node,
+    da: Node,
+    db: Node,
+    budget: &mut Budget,
+) -> Result<Node, OverBudget> {
+    Ok(match op {
+        BinOp::Add => add(da, db),
+        BinOp::Sub => sub(da, db),
+        BinOp::Mul => add(mul(da, budget.copy(b)?), mul(budget.copy(a)?, db)),
+        BinOp::Div => {
+            // (a/b)' = a'/b − a b'/b²
+            let first = div(da, budget.copy(b)?);
+            let b2 = mul(budget.copy(b)?, budget.copy(b)?);
+            let second = div(mul(budget.copy(a)?, db), b2);
+            sub(first, second)
+        }
+        BinOp::Pow => match (b, is(&db, 0.0)) {
+            (Node::Num(c), true) => {
+                // (a^c)' = c a^(c−1) a'
+                let c = *c;
+                let power = if c - 1.0 == 1.0 {
+                    budget.copy(a)?
+                } else {
+                    bin(BinOp::Pow, budget.copy(a)?, num(c - 1.0))
+                };
+                mul(mul(num(c), power), da)
+            }
+            _ => {
+                // (a^b)' = a^b (b' log a + b a'/a)
+                let whole = bin(BinOp::Pow, budget.copy(a)?, budget.copy(b)?);
+                let log_a = call(Func::Log, budget.copy(a)?);
+                let inner = add(
+                    mul(db, log_a),
+                    mul(budget.copy(b)?, div(da, budget.copy(a)?)),
+                );
+                mul(whole, inner)
+            }
+        },
+        BinOp::Min | BinOp::Max => {
+            if is(&da, 0.0) && is(&db, 0.0) {
+                return Ok(num(0.0));
+            }
+            let mean = mul(num(0.5), add(budget.copy(&da)?, budget.copy(&db)?));
+            let diff = bin(BinOp::Sub, budget.copy(a)?, budget.copy(b)?);
+            let half = mul(mul(num(0.5), call(Func::Sign, diff)), sub(da, db));
+            if op == BinOp::Min {
+                sub(mean, half)
+            } else {
+                add(mean, half)
+            }
+        }
+    })
 }

@@ -19,11 +19,13 @@
 mod diff;
 mod error;
 mod lexer;
+mod limits;
 mod parser;
 mod tape;
 mod vars;
 
 pub use error::ExprError;
+pub use limits::{MAX_DEPTH, MAX_NESTING, MAX_NODES, MAX_SOURCE_BYTES};
 pub use parser::{BinOp, Func, Node};
 pub use tape::{Ins, Op, Tape};
 pub use vars::{Context, Var};
@@ -59,6 +61,18 @@ fn reads(node: &Node, want: Var) -> bool {
 impl Expr {
     /// Parses and compiles `source` for `context`. Errors carry the position.
     pub fn parse(source: &str, context: Context) -> Result<Expr, ExprError> {
+        if source.len() > MAX_SOURCE_BYTES {
+            // Refused before tokenising: the token list alone would be several times
+            // the text's size.
+            return Err(ExprError::new(
+                "",
+                0,
+                format!(
+                    "the expression is {} bytes long (at most {MAX_SOURCE_BYTES})",
+                    source.len()
+                ),
+            ));
+        }
         let toks = lexer::tokenize(source)?;
         let (tree, x_uses) = parser::parse(source, &toks, context)?;
         Self::from_tree(source.to_string(), context, tree, x_uses)
@@ -143,8 +157,31 @@ impl Expr {
 
     /// The exact derivative with respect to `t`, compiled (its source is the simplified
     /// derivative printed in the same syntax).
+    ///
+    /// The derivative must fit the same limits as a written expression ([`MAX_NODES`],
+    /// [`MAX_DEPTH`]); the product rule can make it quadratically larger (a product of
+    /// `k` factors of `t` has `k` terms of `k` factors), and the work stops as soon as
+    /// it is known not to fit.
     pub fn derivative_t(&self) -> Result<Expr, ExprError> {
-        let d = diff::d_dt(&self.tree);
+        let too_big = |what: String| {
+            ExprError::new(
+                &self.source,
+                0,
+                format!(
+                    "its exact rate would have {what}: give the rate as an expression \
+                     of its own (rate_expr)"
+                ),
+            )
+        };
+        let d = diff::d_dt(&self.tree, &mut diff::Budget::new(4 * MAX_NODES))
+            .map_err(|_| too_big(format!("more than {MAX_NODES} nodes")))?;
+        let (nodes, depth) = limits::measure(&d);
+        if nodes > MAX_NODES {
+            return Err(too_big(format!("{nodes} nodes (at most {MAX_NODES})")));
+        }
+        if depth > MAX_DEPTH {
+            return Err(too_big(format!("depth {depth} (at most {MAX_DEPTH})")));
+        }
         Self::from_tree(d.to_string(), self.context, d, Vec::new())
     }
 

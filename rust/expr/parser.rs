@@ -15,6 +15,7 @@ use std::fmt;
 
 use super::error::ExprError;
 use super::lexer::{Tok, Token};
+use super::limits::{MAX_DEPTH, MAX_NESTING, MAX_NODES};
 use super::vars::{Context, Var};
 
 /// Binary operators.
@@ -87,10 +88,6 @@ pub enum Node {
     Call(Func, Box<Node>),
 }
 
-/// Deepest parenthesis / operator nesting accepted (keeps recursion far from the
-/// thread's stack limit on hostile input).
-const MAX_DEPTH: usize = 200;
-
 /// Where each `xi` occurs: `(index, byte offset)`, for the order check at model build.
 pub type XUses = Vec<(usize, usize)>;
 
@@ -99,8 +96,24 @@ struct Parser<'a> {
     toks: &'a [Token],
     at: usize,
     ctx: Context,
+    /// Current nesting of the recursive descent.
     depth: usize,
+    /// Nodes built so far.
+    nodes: usize,
     x_uses: XUses,
+}
+
+/// A subtree with its depth (longest path to a leaf, in nodes), tracked while parsing so
+/// that a chain can be refused before it is deep enough to hurt any recursive pass.
+struct Sub {
+    node: Node,
+    depth: usize,
+}
+
+impl Sub {
+    fn leaf(node: Node) -> Sub {
+        Sub { node, depth: 1 }
+    }
 }
 
 /// Parses `toks` (from `src`) into a tree, checking names against `ctx`.
@@ -111,12 +124,13 @@ pub fn parse(src: &str, toks: &[Token], ctx: Context) -> Result<(Node, XUses), E
         at: 0,
         ctx,
         depth: 0,
+        nodes: 0,
         x_uses: Vec::new(),
     };
     if matches!(p.peek(), Tok::End) {
         return Err(p.err(0, "empty expression".into()));
     }
-    let node = p.sum()?;
+    let node = p.sum()?.node;
     if !matches!(p.peek(), Tok::End) {
         let what = match p.peek() {
             Tok::RParen => "unmatched ')'".to_string(),
@@ -150,13 +164,49 @@ impl Parser<'_> {
 
     fn enter(&mut self) -> Result<(), ExprError> {
         self.depth += 1;
-        if self.depth > MAX_DEPTH {
-            return Err(self.err(self.pos(), format!("nested deeper than {MAX_DEPTH} levels")));
+        if self.depth > MAX_NESTING {
+            return Err(self.err(
+                self.pos(),
+                format!("nested deeper than {MAX_NESTING} levels"),
+            ));
         }
         Ok(())
     }
 
-    fn sum(&mut self) -> Result<Node, ExprError> {
+    /// Counts one more node built at `pos`, refusing a tree beyond [`MAX_NODES`].
+    fn count(&mut self, pos: usize) -> Result<(), ExprError> {
+        self.nodes += 1;
+        if self.nodes > MAX_NODES {
+            return Err(self.err(
+                pos,
+                format!("more than {MAX_NODES} terms, operators and calls: split it"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A node over `kids`, refusing a tree deeper than [`MAX_DEPTH`].
+    fn join(&mut self, pos: usize, kids: &[usize], node: Node) -> Result<Sub, ExprError> {
+        self.count(pos)?;
+        let depth = 1 + kids.iter().copied().max().unwrap_or(0);
+        if depth > MAX_DEPTH {
+            return Err(self.err(
+                pos,
+                format!(
+                    "a chain of more than {MAX_DEPTH} operations (each operator of a \
+                     sum or product counts): split it"
+                ),
+            ));
+        }
+        Ok(Sub { node, depth })
+    }
+
+    fn bin(&mut self, pos: usize, op: BinOp, a: Sub, b: Sub) -> Result<Sub, ExprError> {
+        let node = Node::Bin(op, Box::new(a.node), Box::new(b.node));
+        self.join(pos, &[a.depth, b.depth], node)
+    }
+
+    fn sum(&mut self) -> Result<Sub, ExprError> {
         self.enter()?;
         let mut lhs = self.product()?;
         loop {
@@ -165,15 +215,15 @@ impl Parser<'_> {
                 Tok::Minus => BinOp::Sub,
                 _ => break,
             };
-            self.bump();
+            let pos = self.bump().pos;
             let rhs = self.product()?;
-            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
+            lhs = self.bin(pos, op, lhs, rhs)?;
         }
         self.depth -= 1;
         Ok(lhs)
     }
 
-    fn product(&mut self) -> Result<Node, ExprError> {
+    fn product(&mut self) -> Result<Sub, ExprError> {
         let mut lhs = self.unary()?;
         loop {
             let op = match self.peek() {
@@ -181,19 +231,20 @@ impl Parser<'_> {
                 Tok::Slash => BinOp::Div,
                 _ => break,
             };
-            self.bump();
+            let pos = self.bump().pos;
             let rhs = self.unary()?;
-            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
+            lhs = self.bin(pos, op, lhs, rhs)?;
         }
         Ok(lhs)
     }
 
-    fn unary(&mut self) -> Result<Node, ExprError> {
+    fn unary(&mut self) -> Result<Sub, ExprError> {
         self.enter()?;
         let out = match self.peek() {
             Tok::Minus => {
-                self.bump();
-                Node::Neg(Box::new(self.unary()?))
+                let pos = self.bump().pos;
+                let a = self.unary()?;
+                self.join(pos, &[a.depth], Node::Neg(Box::new(a.node)))?
             }
             Tok::Plus => {
                 self.bump();
@@ -205,20 +256,23 @@ impl Parser<'_> {
         Ok(out)
     }
 
-    fn power(&mut self) -> Result<Node, ExprError> {
+    fn power(&mut self) -> Result<Sub, ExprError> {
         let base = self.primary()?;
         if matches!(self.peek(), Tok::Caret) {
-            self.bump();
+            let pos = self.bump().pos;
             let exp = self.unary()?;
-            return Ok(Node::Bin(BinOp::Pow, Box::new(base), Box::new(exp)));
+            return self.bin(pos, BinOp::Pow, base, exp);
         }
         Ok(base)
     }
 
-    fn primary(&mut self) -> Result<Node, ExprError> {
+    fn primary(&mut self) -> Result<Sub, ExprError> {
         let Token { tok, pos } = self.bump();
         match tok {
-            Tok::Num(v) => Ok(Node::Num(v)),
+            Tok::Num(v) => {
+                self.count(pos)?;
+                Ok(Sub::leaf(Node::Num(v)))
+            }
             Tok::LParen => {
                 let inner = self.sum()?;
                 self.expect_close(pos)?;
@@ -229,7 +283,8 @@ impl Parser<'_> {
                     self.bump();
                     return self.call(&name, pos);
                 }
-                self.variable(&name, pos)
+                self.count(pos)?;
+                self.variable(&name, pos).map(Sub::leaf)
             }
             Tok::End => Err(self.err(pos, "unexpected end of expression".into())),
             other => Err(self.err(
@@ -256,7 +311,7 @@ impl Parser<'_> {
         }
     }
 
-    fn call(&mut self, name: &str, pos: usize) -> Result<Node, ExprError> {
+    fn call(&mut self, name: &str, pos: usize) -> Result<Sub, ExprError> {
         let mut args = vec![self.sum()?];
         while matches!(self.peek(), Tok::Comma) {
             self.bump();
@@ -272,8 +327,11 @@ impl Parser<'_> {
                 return Err(self.err(pos, format!("{name}() needs at least 2 arguments")));
             }
             let mut it = args.into_iter();
-            let first = it.next().expect("two or more");
-            return Ok(it.fold(first, |a, b| Node::Bin(op, Box::new(a), Box::new(b))));
+            let mut acc = it.next().expect("two or more");
+            for b in it {
+                acc = self.bin(pos, op, acc, b)?;
+            }
+            return Ok(acc);
         }
         let f = Func::from_name(name).ok_or_else(|| {
             self.err(
@@ -287,7 +345,8 @@ impl Parser<'_> {
                 format!("{name}() takes 1 argument, got {}", args.len()),
             ));
         }
-        Ok(Node::Call(f, Box::new(args.pop().expect("one"))))
+        let a = args.pop().expect("one");
+        self.join(pos, &[a.depth], Node::Call(f, Box::new(a.node)))
     }
 
     fn variable(&mut self, name: &str, pos: usize) -> Result<Node, ExprError> {

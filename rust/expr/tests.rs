@@ -202,3 +202,82 @@ fn usage_flags() {
     assert_eq!(plant("1"), plant("1"));
     assert_ne!(plant("1"), plant("1.0"));
 }
+
+/// Runs `f` on a thread with a small stack (512 KiB, as on some platforms' secondary
+/// threads; unoptimised builds have larger frames and get 4 MiB), so that a pass whose
+/// stack use grows with the input fails the test loudly.
+fn on_small_stack(f: impl FnOnce() + Send + 'static) {
+    let kib = if cfg!(debug_assertions) { 4096 } else { 512 };
+    std::thread::Builder::new()
+        .stack_size(kib * 1024)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap();
+}
+
+fn balanced(levels: u32) -> String {
+    if levels == 0 {
+        "x1".into()
+    } else {
+        let s = balanced(levels - 1);
+        format!("({s}+{s})")
+    }
+}
+
+#[test]
+fn long_flat_chains_are_refused_not_overflowed() {
+    on_small_stack(|| {
+        let long = "x1+".repeat(100_000) + "x1";
+        let e = Expr::parse(&long, Context::Plant).unwrap_err();
+        assert!(e.message.contains("bytes long"), "{e}");
+        let deep = "x1+".repeat(5_000) + "x1";
+        let e = Expr::parse(&deep, Context::Plant).unwrap_err();
+        assert!(e.message.contains("chain of more than 1000"), "{e}");
+        let wide = balanced(14);
+        let e = Expr::parse(&wide, Context::Plant).unwrap_err();
+        assert!(e.message.contains("more than 10000"), "{e}");
+    });
+}
+
+#[test]
+fn expressions_at_the_limits_work_on_a_small_stack() {
+    on_small_stack(|| {
+        // A chain exactly MAX_DEPTH nodes deep, and a wide tree of almost MAX_NODES.
+        let deep = "t+".repeat(MAX_DEPTH - 1) + "t";
+        let e = Expr::parse(&deep, Context::Reference).unwrap();
+        assert_eq!(e.eval_t(2.0), 2.0 * MAX_DEPTH as f64);
+        let printed = e.tree().to_string();
+        assert_eq!(
+            Expr::parse(&printed, Context::Reference).unwrap().tree(),
+            e.tree()
+        );
+        assert_eq!(e.derivative_t().unwrap().eval_t(0.0), MAX_DEPTH as f64);
+        let wide = balanced(12).replace("x1", "t");
+        let w = Expr::parse(&wide, Context::Reference).unwrap();
+        assert_eq!(w.eval_t(1.0), 4096.0);
+        assert!(w.derivative_t().is_ok());
+        drop((e, w));
+    });
+}
+
+#[test]
+fn a_derivative_too_large_is_refused_quickly() {
+    let start = std::time::Instant::now();
+    // 7000 factors: refused by depth while parsing.
+    let src = "sin(t)*".repeat(7000) + "t";
+    assert!(Expr::parse(&src, Context::Reference).is_err());
+    // 600 factors parse, but the product rule would give 600 terms of 600 factors.
+    let src = "sin(t)*".repeat(600) + "t";
+    let e = Expr::parse(&src, Context::Reference).unwrap();
+    let err = e.derivative_t().unwrap_err();
+    assert!(err.message.contains("rate_expr"), "{err}");
+    // A product of 50 factors still has its exact rate.
+    let src = "sin(t)*".repeat(50) + "t";
+    let e = Expr::parse(&src, Context::Reference).unwrap();
+    let d = e.derivative_t().unwrap();
+    let h = 1e-6;
+    let fd = (e.eval_t(1.0 + h) - e.eval_t(1.0 - h)) / (2.0 * h);
+    assert!((d.eval_t(1.0) - fd).abs() < 1e-6 * fd.abs().max(1e-3));
+    assert!(start.elapsed().as_secs_f64() < 2.0);
+}
