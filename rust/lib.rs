@@ -39,5 +39,5 @@ mod layer_rules;
 pub use error::{CoreError, Result};
 pub use model::schedule::GainSchedule;
 pub use model::{IntegratorSpec, Model, ModelSpec, MultirateSettings};
-pub use run::batch::{cost_batch, paper_schedules};
+pub use run::batch::{cost_batch, paper_cost_batch, paper_schedules};
 pub use run::simulate::{simulate, SimOutcome, Trajectory};

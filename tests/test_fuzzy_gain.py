@@ -135,8 +135,11 @@ def test_evaluate_many_matches_evaluate_and_surface():
 
 def test_nan_input_and_no_rule_fired():
     g = FuzzyGain.paper()
-    assert g.evaluate(math.nan, 0.5) is None
-    assert np.isnan(g.evaluate_many([[math.nan, 0.5], [0.5, 0.5]])[0])
+    # A NaN input can mean nothing: refused, not answered with "no rule fired".
+    with pytest.raises(f.errors.NonFiniteError):
+        g.evaluate(math.nan, 0.5)
+    with pytest.raises(f.errors.NonFiniteError):
+        g.evaluate_many([[math.nan, 0.5], [0.5, 0.5]])
     # A system with a gap: nothing fires at x = 0.5.
     gap = FuzzyGain(
         [var("x", (0, 1), [("A", "triangle", (0, 0, 0.5)), ("B", "triangle", (0.5, 1, 1))])],

@@ -134,15 +134,32 @@ impl Siso {
 
     /// Poles (roots of the denominator) as `(re, im)` pairs.
     pub fn poles(&self) -> Vec<crate::control::design::Pole> {
-        let m = self.order;
-        let mut comp = nalgebra::DMatrix::<f64>::zeros(m, m);
-        for i in 0..m - 1 {
-            comp[(i, i + 1)] = 1.0;
+        monic_roots(&self.den[..self.order])
+    }
+
+    /// Fails unless the block is stable in the sense the control-law filter needs: every
+    /// pole has a negative real part, except at most one simple pole at `s = 0` (the
+    /// integrator `1/s` of the paper, which the loop closes around).
+    pub fn check_stable_or_integrator(&self, field: &str) -> Result<()> {
+        let a = &self.den[..self.order];
+        let at_zero = a.iter().take_while(|&&c| c == 0.0).count();
+        if at_zero > 1 {
+            return Err(CoreError::design(
+                format!("{field}.den"),
+                format!("the block must be stable, but it has {at_zero} poles at s = 0"),
+            ));
         }
-        for i in 0..m {
-            comp[(m - 1, i)] = -self.den[i];
+        if let Some(p) = monic_roots(&a[at_zero..]).iter().find(|p| !(p.re < 0.0)) {
+            return Err(CoreError::design(
+                format!("{field}.den"),
+                format!(
+                    "the block must be stable (poles with Re < 0, or one pole at s = 0), \
+                     but it has the pole {:.6} {:+.6}i",
+                    p.re, p.im
+                ),
+            ));
         }
-        crate::control::design::eigenvalues(&comp)
+        Ok(())
     }
 
     /// Fails unless every pole has a negative real part.
@@ -158,6 +175,22 @@ impl Siso {
         }
         Ok(())
     }
+}
+
+/// Roots of the monic polynomial `sᵐ + a_{m−1} sᵐ⁻¹ + … + a₀` (`a` lowest power first).
+fn monic_roots(a: &[f64]) -> Vec<crate::control::design::Pole> {
+    let m = a.len();
+    if m == 0 {
+        return Vec::new();
+    }
+    let mut comp = nalgebra::DMatrix::<f64>::zeros(m, m);
+    for i in 0..m - 1 {
+        comp[(i, i + 1)] = 1.0;
+    }
+    for i in 0..m {
+        comp[(m - 1, i)] = -a[i];
+    }
+    crate::control::design::eigenvalues(&comp)
 }
 
 fn trim_leading_zeros(c: &[f64]) -> &[f64] {

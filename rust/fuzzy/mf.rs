@@ -175,11 +175,9 @@ impl MembershipFn {
                 if x <= l || x >= h {
                     (0.0, 0.0)
                 } else if x < c {
-                    let w = c - l;
-                    ((x - l) / w, 1.0 / w)
+                    side((x - l) / (c - l), c - l)
                 } else if x > c {
-                    let w = h - c;
-                    ((h - x) / w, -1.0 / w)
+                    side((h - x) / (h - c), -(h - c))
                 } else {
                     (1.0, 0.0)
                 }
@@ -188,11 +186,9 @@ impl MembershipFn {
                 if x <= a || x >= d {
                     (0.0, 0.0)
                 } else if x < b {
-                    let w = b - a;
-                    ((x - a) / w, 1.0 / w)
+                    side((x - a) / (b - a), b - a)
                 } else if x > c {
-                    let w = d - c;
-                    ((d - x) / w, -1.0 / w)
+                    side((d - x) / (d - c), -(d - c))
                 } else {
                     (1.0, 0.0)
                 }
@@ -345,6 +341,28 @@ impl Variable {
     pub(crate) fn labels_list(&self) -> String {
         let labels: Vec<&str> = self.terms.iter().map(|(l, _)| l.as_str()).collect();
         labels.join(", ")
+    }
+}
+
+/// `(value, slope)` on a sloped side of signed run `w` (positive rising): the slope is
+/// `1/w`, unless `|w|` is so small (subnormal) that `1/w` overflows. Such a side is
+/// narrower than any piece that matters (its area is below 1e-300), so it is taken as
+/// flat at its value there, which keeps every later sum finite: the set then integrates
+/// as if the side were vertical, as it nearly is.
+#[inline]
+fn side(value: f64, w: f64) -> (f64, f64) {
+    let slope = 1.0 / w;
+    if slope.is_finite() {
+        (value, slope)
+    } else {
+        (
+            if value.is_finite() {
+                value.clamp(0.0, 1.0)
+            } else {
+                0.5
+            },
+            0.0,
+        )
     }
 }
 

@@ -17,4 +17,4 @@ pub mod validated;
 
 pub use integrator::{IntegratorSpec, MultirateSettings, STARTUP_DECAYS};
 pub use spec::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
-pub use validated::{Model, Timing, MAX_SAMPLES};
+pub use validated::{Model, Timing, MAX_SAMPLES, MAX_TICKS};

@@ -86,6 +86,11 @@ fn pchip_end(h0: f64, h1: f64, m0: f64, m1: f64) -> f64 {
     d
 }
 
+/// Most samples of a sampled reference: with its slopes and rates it then holds about
+/// 400 MB, far more than any measured signal needs (one sample per tick of a 2e6-step run
+/// is 16 MB).
+pub const MAX_SAMPLED_POINTS: usize = 10_000_000;
+
 impl Sampled {
     /// Validates the samples (`field` names them in errors) and precomputes the slopes.
     pub fn new(
@@ -96,6 +101,13 @@ impl Sampled {
     ) -> Result<Self> {
         let tf = format!("{field}.times");
         let rf = format!("{field}.values");
+        if t.len() > MAX_SAMPLED_POINTS {
+            return Err(CoreError::OutOfRange {
+                field: tf,
+                value: t.len() as f64,
+                allowed: format!("at most {MAX_SAMPLED_POINTS} samples"),
+            });
+        }
         if t.len() < 2 {
             return Err(CoreError::shape(
                 &tf,

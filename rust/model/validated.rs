@@ -53,6 +53,11 @@ pub struct Model {
 /// Largest number of recorded samples a single simulation may ask for.
 pub const MAX_SAMPLES: u64 = 50_000_000;
 
+/// Most ticks of the time grid over `t_end` (2³¹ ≈ 2.1e9). The paper's cases use 8e4; at
+/// the limit one RK4 run of a second-order loop takes a few minutes, and every tick
+/// counter stays far from `u64` overflow (and exact in `f64`), whatever `dt`.
+pub const MAX_TICKS: u64 = 1 << 31;
+
 fn square(field: &str, v: &[f64], n: usize) -> Result<DMatrix<f64>> {
     if v.len() != n * n {
         return Err(CoreError::shape(
@@ -77,9 +82,17 @@ fn vector(field: &str, v: &[f64], n: usize) -> Result<DVector<f64>> {
     Ok(DVector::from_column_slice(v))
 }
 
-/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative).
+/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative) or if it
+/// exceeds [`MAX_TICKS`] (checked before any conversion, so nothing saturates).
 fn ratio(field: &str, period: f64, dt: f64) -> Result<u64> {
     let q = period / dt;
+    if !(q <= MAX_TICKS as f64) {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: period,
+            allowed: format!("at most {MAX_TICKS} steps of {dt} s"),
+        });
+    }
     let k = q.round();
     if k < 1.0 || (q - k).abs() > 1e-9 * q.max(1.0) {
         return Err(CoreError::invalid(
@@ -122,8 +135,22 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
             (m.startup_step, "integrator.startup_step", per, ts)
         }
     };
+    // The horizon in ticks first: beyond the limit, it is the step that is too small.
+    if !(spec.t_end / tick <= MAX_TICKS as f64) {
+        return Err(CoreError::OutOfRange {
+            field: tick_field.into(),
+            value: tick,
+            allowed: format!(
+                ">= t_end / {MAX_TICKS} = {:e} s (at most {MAX_TICKS} steps over t_end)",
+                spec.t_end / MAX_TICKS as f64
+            ),
+        });
+    }
     let multiple = |field: &str, period: f64| {
-        ratio(field, period, tick).map_err(|_| {
+        ratio(field, period, tick).map_err(|e| {
+            if matches!(e, CoreError::OutOfRange { .. }) {
+                return e;
+            }
             CoreError::invalid(
                 field,
                 format!(
@@ -135,8 +162,15 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
     let n_ticks = multiple("t_end", spec.t_end)?;
     let ticks_per_sample = multiple("sample_dt", spec.sample_dt)?;
     let ticks_per_gain = multiple("schedule.gain_period", spec.schedule.gain_period)?;
-    let startup_ticks =
-        ((startup_time / tick).ceil() as u64).div_ceil(ticks_per_step) * ticks_per_step;
+    // A careful phase longer than the horizon covers the whole run: capped there, so that
+    // a huge `startup_time` can neither saturate nor overflow the tick arithmetic.
+    let wanted = (startup_time / tick).ceil();
+    let capped = if wanted < n_ticks as f64 {
+        wanted as u64
+    } else {
+        n_ticks
+    };
+    let startup_ticks = capped.div_ceil(ticks_per_step) * ticks_per_step;
     if n_ticks / ticks_per_sample + 1 > MAX_SAMPLES {
         return Err(CoreError::OutOfRange {
             field: "sample_dt".into(),
@@ -298,6 +332,7 @@ impl Model {
         let kg = design::feedforward_gain(&am, &b, &c)?;
         let pb = &p * &b;
         let filter = Siso::from_tf("l1.filter", &l1.filter_num, &l1.filter_den, true)?;
+        filter.check_stable_or_integrator("l1.filter")?;
 
         let controller = L1Controller {
             am: to_fixed_matrix(&am),

@@ -100,12 +100,29 @@ impl<'py> Section<'py> {
     }
 }
 
+/// The dict `v` as a section at `path`.
+///
+/// Every number in it, and in every list of numbers, must be finite, whether or not the
+/// chosen kind reads it (a `step` reference carries an `omega` too): a NaN kept where it
+/// does nothing today is a wrong result as soon as the kind changes, and no value of an
+/// ignored field can be meant as NaN.
 pub fn section_of<'py>(v: &Bound<'py, PyAny>, path: String) -> Result<Section<'py>> {
     let dict = v
         .cast::<PyDict>()
         .map_err(|_| CoreError::invalid(&path, "must be a mapping"))?
         .clone();
-    Ok(Section { dict, path })
+    let s = Section { dict, path };
+    for (key, value) in s.dict.iter() {
+        let Ok(key) = key.extract::<String>() else {
+            continue;
+        };
+        if let Ok(x) = value.extract::<f64>() {
+            crate::error::check_finite(&s.field(&key), x)?;
+        } else if let Ok(xs) = value.extract::<Vec<f64>>() {
+            crate::error::check_all_finite(&s.field(&key), &xs)?;
+        }
+    }
+    Ok(s)
 }
 
 fn vector_of(v: &Bound<'_, PyAny>, field: &str) -> Result<Vec<f64>> {
@@ -226,8 +243,18 @@ fn l1(s: &Section<'_>) -> Result<L1Spec> {
     })
 }
 
+/// Deepest nesting of sums in a reference (a sum of sums of …); reading is recursive.
+pub const MAX_SUM_NESTING: usize = 16;
+
+/// Most terms of a sum, over all its levels together.
+pub const MAX_SUM_TERMS: usize = 1_000;
+
 /// Reads a reference (also each term of a sum); public for `_core.reference_eval`.
 pub fn reference(s: &Section<'_>) -> Result<Reference> {
+    reference_at(s, 0, &mut 0)
+}
+
+fn reference_at(s: &Section<'_>, nesting: usize, terms_seen: &mut usize) -> Result<Reference> {
     let kind = s.str("kind")?;
     let sinusoid = || -> Result<[f64; 4]> {
         Ok([
@@ -272,10 +299,28 @@ pub fn reference(s: &Section<'_>) -> Result<Reference> {
                 .any("terms")?
                 .extract::<Vec<Bound<'_, PyAny>>>()
                 .map_err(|_| CoreError::invalid(&field, "must be a list of references"))?;
+            if nesting >= MAX_SUM_NESTING {
+                return Err(CoreError::OutOfRange {
+                    field,
+                    value: (nesting + 1) as f64,
+                    allowed: format!("sums nested at most {MAX_SUM_NESTING} deep"),
+                });
+            }
+            *terms_seen += list.len();
+            if *terms_seen > MAX_SUM_TERMS {
+                return Err(CoreError::OutOfRange {
+                    field,
+                    value: *terms_seen as f64,
+                    allowed: format!("at most {MAX_SUM_TERMS} terms in all"),
+                });
+            }
             let terms = list
                 .iter()
                 .enumerate()
-                .map(|(i, t)| reference(&section_of(t, format!("{field}[{i}]"))?))
+                .map(|(i, t)| {
+                    let term = section_of(t, format!("{field}[{i}]"))?;
+                    reference_at(&term, nesting + 1, terms_seen)
+                })
                 .collect::<Result<Vec<_>>>()?;
             Reference::Sum(terms)
         }

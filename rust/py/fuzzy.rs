@@ -89,7 +89,9 @@ fn fuzzify_inputs(values: &[f64], n: usize) -> Result<()> {
             format!("{}", values.len()),
         ));
     }
-    Ok(())
+    // A NaN input matches no term, so the answer would read "no rule fired": refused
+    // instead, as nothing can be meant by it.
+    crate::error::check_all_finite("inputs", values)
 }
 
 #[pymethods]
@@ -179,6 +181,7 @@ impl PyFuzzySystem {
             )));
         }
         let rows: Vec<f64> = arr.iter().copied().collect();
+        crate::error::check_all_finite("points", &rows).into_py_result()?;
         let sys = &self.inner;
         let out = py.detach(|| {
             let mut ws = sys.workspace();

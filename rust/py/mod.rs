@@ -108,6 +108,10 @@ impl PyModel {
     }
 }
 
+/// How often a waiting call lets Python look for signals: Ctrl-C is seen within this
+/// time, and the core stops within a few dozen steps of it.
+const POLL: Duration = Duration::from_millis(5);
+
 /// Runs `work` on a worker thread without the interpreter lock, polling for signals.
 fn run_interruptible<T: Send>(
     py: Python<'_>,
@@ -138,7 +142,7 @@ fn run_interruptible<T: Send>(
                 let guard = slot.0.lock().unwrap_or_else(|e| e.into_inner());
                 let (mut guard, _) = slot
                     .1
-                    .wait_timeout_while(guard, Duration::from_millis(50), |r| r.is_none())
+                    .wait_timeout_while(guard, POLL, |r| r.is_none())
                     .unwrap_or_else(|e| e.into_inner());
                 guard.take()
             });
@@ -247,15 +251,21 @@ fn cost_batch<'py>(
             format!("({}, {})", arr.nrows(), arr.ncols()),
         )));
     }
+    if arr.nrows() > batch::MAX_ROWS {
+        return Err(to_pyerr(CoreError::OutOfRange {
+            field: "params".into(),
+            value: arr.nrows() as f64,
+            allowed: format!("at most {} rows", batch::MAX_ROWS),
+        }));
+    }
     let rows: Vec<[f64; 9]> = arr
         .rows()
         .into_iter()
         .map(|r| std::array::from_fn(|j| r[j]))
         .collect();
-    let gains = batch::paper_schedules(&rows).into_py_result()?;
     let m = Arc::clone(&model.inner);
     let costs = run_interruptible(py, |cancel| {
-        batch::with_threads(workers, || batch::cost_batch(&m, &gains, cancel))?
+        batch::with_threads(workers, || batch::paper_cost_batch(&m, &rows, cancel))?
     })?;
     Ok(PyArray1::from_vec(py, costs))
 }

@@ -6,4 +6,6 @@ pub mod score;
 pub mod simulate;
 
 #[cfg(test)]
+mod limits_tests;
+#[cfg(test)]
 mod tests;

@@ -93,6 +93,12 @@ impl Scorer {
         self.m.n_samples += 1;
     }
 
+    /// Whether the running cost is still finite.
+    #[inline]
+    pub fn cost_is_finite(&self) -> bool {
+        self.j.is_finite()
+    }
+
     /// Notes |u| at an integration step (for the step-level peak).
     #[inline]
     pub fn step_peak(&mut self, u_abs: f64) {

@@ -17,8 +17,10 @@ pub const STATE_LIMIT: f64 = 1e6;
 /// A run stops as diverged when `|u|` exceeds this.
 pub const CONTROL_LIMIT: f64 = 1e12;
 
-/// How often (in steps) a run looks at its cancel flag (≈ 1 ms of work either way).
-const CANCEL_POLL: u64 = 1024;
+/// How often (in steps) a run looks at its cancel flag: a relaxed load every 64 steps
+/// costs nothing measurable and answers within ≈ 10 µs of RK4 work (a multirate macro
+/// step can hold many sub-steps, so that scheme looks after every step).
+const CANCEL_POLL: u64 = 64;
 
 /// Samples of one run, every `sample_dt` from `t = 0` (fewer if it diverged).
 /// Matrices are row-major with one row per sample.
@@ -110,6 +112,10 @@ pub fn simulate(
     let mut t_div = None;
     let (mut steps, mut substeps) = (0u64, 0u64);
     let fuzzy = !sched.is_fixed();
+    let poll = match model.integrator {
+        IntegratorSpec::Rk4 => CANCEL_POLL,
+        IntegratorSpec::Multirate(_) => 1,
+    };
 
     // The next gain update and sample, as tick counters: integer division per macro step
     // is a visible share of the loop's overhead.
@@ -152,6 +158,13 @@ pub fn simulate(
                 tr.omega_hat.push(s[l.est]);
                 tr.theta_hat.push(s[l.est + 1]);
                 tr.sigma_hat.push(s[l.est + 2]);
+            }
+            // A cost that is no longer finite (huge weights, an output or reference that
+            // overflows) is a run the objective cannot rank: flagged like a divergence,
+            // so J is always finite.
+            if !scorer.cost_is_finite() {
+                t_div = Some(t);
+                break;
             }
         }
         if i == timing.n_ticks {
@@ -202,7 +215,7 @@ pub fn simulate(
             break;
         }
         scorer.step_peak(peak_u);
-        if steps % CANCEL_POLL == 0 {
+        if steps % poll == 0 {
             if let Some(c) = cancel {
                 if c.load(Ordering::Relaxed) {
                     return Err(CoreError::Cancelled);

@@ -352,3 +352,31 @@ fn insertion_sort_sorts() {
     insertion_sort(&mut v);
     assert_eq!(v, [-1.0, 0.0, 2.0, 2.0, 3.0, 10.0]);
 }
+
+#[test]
+fn subnormal_edges_act_as_vertical_edges() {
+    // A side narrower than 1/f64::MAX has a slope that overflows; the set must still
+    // defuzzify as if that side were vertical (the side's own area is below 1e-300).
+    let u = [-1.0, 1.0];
+    for &tiny in &[5e-324, 1e-310, 2.2e-308] {
+        for ops in ALL_OPS {
+            for method in [
+                Defuzzifier::Centroid,
+                Defuzzifier::Bisector,
+                Defuzzifier::MeanOfMaximum,
+            ] {
+                for (thin, vertical) in [
+                    (tri(0.0, tiny, 1.0), tri(0.0, 0.0, 1.0)),
+                    (tri(-0.5, -tiny, 0.0), tri(-0.5, 0.0, 0.0)),
+                    (tri(-tiny, 0.0, 0.7), tri(0.0, 0.0, 0.7)),
+                    (tri(-0.3, 0.0, tiny), tri(-0.3, 0.0, 0.0)),
+                ] {
+                    for level in [1.0, 0.7] {
+                        let want = run(&[vertical], &[level], u, ops, method).unwrap();
+                        close(run(&[thin], &[level], u, ops, method), want, 1e-12);
+                    }
+                }
+            }
+        }
+    }
+}
