@@ -36,14 +36,38 @@ impl ExprError {
     }
 }
 
+/// Longest source quoted whole in a message; a longer one is quoted around the error.
+const QUOTE: usize = 120;
+
+impl ExprError {
+    /// The source, or for a long one the part around the error (`…` marks the cuts).
+    fn excerpt(&self) -> String {
+        if self.source.len() <= QUOTE {
+            return format!("{:?}", self.source);
+        }
+        let floor = |mut i: usize| {
+            while !self.source.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let pos = self.pos.min(self.source.len());
+        let a = floor(pos.saturating_sub(QUOTE / 2));
+        let b = floor((pos + QUOTE / 2).min(self.source.len()));
+        let pre = if a > 0 { "…" } else { "" };
+        let post = if b < self.source.len() { "…" } else { "" };
+        format!("{pre}{:?}{post}", &self.source[a..b])
+    }
+}
+
 impl fmt::Display for ExprError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} at column {} of {:?}",
+            "{} at column {} of {}",
             self.message,
             self.column(),
-            self.source
+            self.excerpt()
         )
     }
 }
