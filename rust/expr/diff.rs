@@ -123,7 +123,7 @@ impl Budget {
 
     /// A copy of `n`, paid for before it is made.
     fn copy(&mut self, n: &Node) -> Result<Node, OverBudget> {
-        self.spend(super::limits::measure(n).0)?;
+        self.spend(n.size_and_depth().0)?;
         Ok(n.clone())
     }
 }

@@ -20,23 +20,3 @@ pub const MAX_DEPTH: usize = 1_000;
 /// Deepest nesting of parentheses and signs the parser follows (each level costs two
 /// parser frames, which are larger than those of the later passes).
 pub const MAX_NESTING: usize = 200;
-
-/// Node count and depth of a tree, walked with an explicit stack (safe on any tree).
-pub fn measure(root: &super::Node) -> (usize, usize) {
-    use super::Node;
-    let (mut nodes, mut depth) = (0usize, 0usize);
-    let mut todo: Vec<(&Node, usize)> = vec![(root, 1)];
-    while let Some((n, d)) = todo.pop() {
-        nodes += 1;
-        depth = depth.max(d);
-        match n {
-            Node::Num(_) | Node::Var(_) => {}
-            Node::Neg(a) | Node::Call(_, a) => todo.push((a, d + 1)),
-            Node::Bin(_, a, b) => {
-                todo.push((a, d + 1));
-                todo.push((b, d + 1));
-            }
-        }
-    }
-    (nodes, depth)
-}

@@ -175,7 +175,7 @@ impl Expr {
         };
         let d = diff::d_dt(&self.tree, &mut diff::Budget::new(4 * MAX_NODES))
             .map_err(|_| too_big(format!("more than {MAX_NODES} nodes")))?;
-        let (nodes, depth) = limits::measure(&d);
+        let (nodes, depth) = d.size_and_depth();
         if nodes > MAX_NODES {
             return Err(too_big(format!("{nodes} nodes (at most {MAX_NODES})")));
         }

@@ -442,6 +442,26 @@ impl BinOp {
 }
 
 impl Node {
+    /// Node count and depth (longest root-to-leaf path, in nodes), walked with an
+    /// explicit stack so that it is safe on any tree.
+    pub fn size_and_depth(&self) -> (usize, usize) {
+        let (mut nodes, mut depth) = (0usize, 0usize);
+        let mut todo: Vec<(&Node, usize)> = vec![(self, 1)];
+        while let Some((n, d)) = todo.pop() {
+            nodes += 1;
+            depth = depth.max(d);
+            match n {
+                Node::Num(_) | Node::Var(_) => {}
+                Node::Neg(a) | Node::Call(_, a) => todo.push((a, d + 1)),
+                Node::Bin(_, a, b) => {
+                    todo.push((a, d + 1));
+                    todo.push((b, d + 1));
+                }
+            }
+        }
+        (nodes, depth)
+    }
+
     fn prec(&self) -> u8 {
         match self {
             Node::Bin(op, ..) => op.prec(),
