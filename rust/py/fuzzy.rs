@@ -89,9 +89,18 @@ fn fuzzify_inputs(values: &[f64], n: usize) -> Result<()> {
             format!("{}", values.len()),
         ));
     }
-    // A NaN input matches no term, so the answer would read "no rule fired": refused
-    // instead, as nothing can be meant by it.
-    crate::error::check_all_finite("inputs", values)
+    no_nan("inputs", values)
+}
+
+/// A NaN input matches no term, so the answer would read "no rule fired": refused, as
+/// nothing can be meant by it. (±inf is meaningful: it saturates to the universe's end.)
+fn no_nan(field: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| v.is_nan()) {
+        None => Ok(()),
+        Some(i) => Err(CoreError::NonFinite {
+            field: format!("{field}[{i}]"),
+        }),
+    }
 }
 
 #[pymethods]
@@ -181,7 +190,7 @@ impl PyFuzzySystem {
             )));
         }
         let rows: Vec<f64> = arr.iter().copied().collect();
-        crate::error::check_all_finite("points", &rows).into_py_result()?;
+        no_nan("points", &rows).into_py_result()?;
         let sys = &self.inner;
         let out = py.detach(|| {
             let mut ws = sys.workspace();

@@ -17,6 +17,7 @@ from pathlib import Path
 #: A case that takes longer than this is a hang.
 HANG_S = 30.0
 
+
 class Worker:
     def __init__(self) -> None:
         self.proc: subprocess.Popen | None = None

@@ -134,18 +134,18 @@ def test_unstable_filter_is_refused(den):
 
 
 def test_unstable_unmodeled_block_is_refused():
-    plant = dataclasses.replace(
-        paper().plant, unmodeled=fl.Unmodeled(num=(1.0,), den=(1.0, -1.0))
-    )
+    plant = dataclasses.replace(paper().plant, unmodeled=fl.Unmodeled(num=(1.0,), den=(1.0, -1.0)))
     with pytest.raises(errors.DesignError):
         paper(plant=plant)
 
 
 def test_nan_fuzzy_input_is_refused():
     g = fl.FuzzyGain.paper()
-    for args in [(float("nan"), 0.1), (0.1, float("inf"))]:
+    for args in [(float("nan"), 0.1), (0.1, float("nan"))]:
         with pytest.raises(errors.NonFiniteError):
             g.evaluate(*args)
+    # ±inf saturates to the end of the universe, as before.
+    assert g.evaluate(0.1, float("inf")) == g.evaluate(0.1, 1.0)
 
 
 def test_subnormal_output_edge_keeps_the_centroid():
