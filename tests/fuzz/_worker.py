@@ -57,11 +57,27 @@ def run_scenario(case: dict) -> None:
     fl.cost_batch(sc, rows, workers=case.get("workers", 1))
 
 
+def run_selftest(case: dict) -> None:
+    """Misbehaves on purpose, so that the harness's own checks can be tested."""
+    import os
+    import time
+
+    action = case["action"]
+    if action == "crash":
+        os.abort()
+    if action == "hang":
+        time.sleep(3600)
+    if action == "raise":
+        raise TypeError("an untyped error")
+
+
 def main() -> None:
     for line in sys.stdin:
         case = json.loads(line)
         try:
-            {"expr": run_expr, "scenario": run_scenario}[case["family"]](case)
+            {"expr": run_expr, "scenario": run_scenario, "selftest": run_selftest}[case["family"]](
+                case
+            )
             reply = {"ok": True}
         except fl.FuzzyL1Error as e:
             reply = {"typed": type(e).__name__}
