@@ -18,6 +18,11 @@ best of N; ratios are what to quote, the machine is shared and noisy):
    with ``workers=1`` and ``workers=2``.
 5. The paper PSO (150 particles × 100 generations, multirate): with ``--full-pso`` the
    real run; by default 150 × 5 **extrapolated** to 100 generations.
+6. The defaults: ``simulate(paper_scenario(1))`` and ``cost_batch(paper_scenario(1), P)``
+   exactly as a user calls them (multirate integrator, trajectory recorded, all cores)
+   against the numba RK4 loop, interleaved, and the wall time of ``fuzzy-l1 reproduce``
+   (``--reproduce full|quick|none``: full = the paper PSO and the 40 s runs, then again
+   from its result.json, which times the simulations and figures alone).
 
 Usage: ``python benches/compare.py [--full-pso] [--quick] [--out benches/RESULTS.md]``.
 ``--quick`` is a smoke mode (tiny horizons, few points, a 4 × 2 PSO) whose numbers mean
@@ -255,7 +260,7 @@ def bench_flc(cfg: Config) -> list[dict]:
 
 def bench_fitness(cfg: Config) -> list[dict]:
     T, Tp = cfg.horizon, cfg.peer_horizon
-    sc_rk = dataclasses.replace(fuzzy_l1.paper_scenario(1), t_end=T)
+    sc_rk = dataclasses.replace(fuzzy_l1.paper_scenario(1, integrator="rk4"), t_end=T)
     sc_mr = dataclasses.replace(fuzzy_l1.paper_scenario(1, integrator="multirate"), t_end=T)
     sc_rk_p = dataclasses.replace(sc_rk, t_end=Tp)
     P = PARAMS[None, :]
@@ -331,7 +336,7 @@ def bench_agreement(cfg: Config) -> list[dict]:
     T = cfg.check_horizon
     rows = []
     for case in (1, 2):
-        sc = dataclasses.replace(fuzzy_l1.paper_scenario(case), t_end=T)
+        sc = dataclasses.replace(fuzzy_l1.paper_scenario(case, integrator="rk4"), t_end=T)
         ref = {"fixed": fuzzy_l1.simulate(sc).cost, "fuzzy": fuzzy_l1.simulate(sc, PARAMS).cost}
         peers = [
             ("numpy loop", "fixed", lambda c=case: numpy_loop.run(c, T, None)),
@@ -368,11 +373,97 @@ def bench_agreement(cfg: Config) -> list[dict]:
     return rows
 
 
+# ------------------------------------------------------------------------ 6. defaults
+
+
+def bench_defaults(cfg: Config) -> list[dict]:
+    """The public calls with their defaults against the numba RK4 loop, interleaved."""
+    T = cfg.horizon
+    sc = fuzzy_l1.paper_scenario(1, t_end=T)  # defaults: multirate, 1 ms macro step
+    rk = dataclasses.replace(sc, integrator=fuzzy_l1.Integrator(kind="rk4"))
+    batch = np.tile(PARAMS, (cfg.batch, 1))
+    numba_loop.warm_up()
+    contenders: dict = {
+        ("`simulate(paper_scenario(1))`", "fixed", 1): (lambda: fuzzy_l1.simulate(sc), cfg.repeat),
+        ("`simulate(paper_scenario(1), P)`", "fuzzy", 1): (
+            lambda: fuzzy_l1.simulate(sc, PARAMS),
+            cfg.repeat,
+        ),
+        (f"`cost_batch(paper_scenario(1), P)`, {cfg.batch} rows, all cores", "fuzzy", cfg.batch): (
+            lambda: float(fuzzy_l1.cost_batch(sc, batch)[0]),
+            cfg.repeat,
+        ),
+    }
+    if numba_loop.AVAILABLE:
+        contenders[("numba loop (RK4, dt = 1e-5 s, one thread)", "fixed", 1)] = (
+            lambda: numba_loop.run(1, T, None),
+            cfg.repeat,
+        )
+        contenders[("numba loop (RK4, dt = 1e-5 s, one thread)", "fuzzy", 1)] = (
+            lambda: numba_loop.run(1, T, PARAMS),
+            cfg.repeat,
+        )
+    best = interleaved(contenders)
+    j_rk = {"fixed": fuzzy_l1.simulate(rk).cost, "fuzzy": fuzzy_l1.simulate(rk, PARAMS).cost}
+    numba = {k[1]: t for k, (t, _) in best.items() if k[0].startswith("numba")}
+    rows = []
+    for (name, gain, runs), (t, out) in best.items():
+        j = float(getattr(out, "cost", out))
+        per_run = t / runs
+        rows.append(
+            {
+                "call": name,
+                "gain": gain,
+                "integrator used": sc.model.integrator if "numba" not in name else "rk4",
+                f"time per {T:g} s run (s)": per_run,
+                "numba time ÷ this": numba[gain] / per_run if gain in numba else float("nan"),
+                "J": j,
+                "rel. diff to fuzzy_l1 rk4 J": _rel(j, j_rk[gain]),
+            }
+        )
+    return rows
+
+
+def bench_reproduce(mode: str) -> list[dict]:
+    """Wall time of ``fuzzy-l1 reproduce`` in a fresh process (its defaults)."""
+    import subprocess
+    import tempfile
+
+    if mode == "none":
+        return []
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run"
+        base = [sys.executable, "-m", "fuzzy_l1", "reproduce", "--out", str(out), "--no-progress"]
+        runs = [("`fuzzy-l1 reproduce" + (" --quick`" if mode == "quick" else "`"), [])]
+        runs.append(
+            (
+                "the same `--from` its result.json (simulations and figures only)",
+                ["--from", str(out / "result.json")],
+            )
+        )
+        for label, extra in runs:
+            args = base + (["--quick"] if mode == "quick" else []) + extra
+            if extra:
+                args[args.index(str(out))] = str(Path(tmp) / "again")
+            t0 = time.perf_counter()
+            proc = subprocess.run(args, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            rows.append(
+                {
+                    "command": label,
+                    "wall time (s)": wall,
+                    "exit status": proc.returncode,
+                }
+            )
+    return rows
+
+
 # ------------------------------------------------------------------------ 4. parallel
 
 
 def bench_parallel(cfg: Config) -> list[dict]:
-    sc = dataclasses.replace(fuzzy_l1.paper_scenario(1, integrator="multirate"), t_end=cfg.horizon)
+    sc = dataclasses.replace(fuzzy_l1.paper_scenario(1), t_end=cfg.horizon)
     b = fuzzy_l1.PAPER_BOUNDS
     rng = np.random.default_rng(cfg.seed)
     params = b[:, 0] + rng.random((cfg.batch, 9)) * (b[:, 1] - b[:, 0])
@@ -407,7 +498,7 @@ def bench_parallel(cfg: Config) -> list[dict]:
 
 
 def bench_pso(cfg: Config, fitness_rows: list[dict]) -> tuple[list[dict], dict | None]:
-    sc = dataclasses.replace(fuzzy_l1.paper_scenario(1, integrator="multirate"), t_end=cfg.horizon)
+    sc = dataclasses.replace(fuzzy_l1.paper_scenario(1), t_end=cfg.horizon)
     t0 = time.perf_counter()
     res = fuzzy_l1.optimize(
         sc, n_particles=cfg.pso_particles, iters=cfg.pso_iters, rng=0, progress=False
@@ -473,7 +564,7 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, elapsed) -> str:
+def render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, dflt, repro, elapsed) -> str:
     T = cfg.horizon
     out = ["# fuzzy_l1 vs its peers (benches/compare.py)", ""]
     if cfg.quick:
@@ -511,8 +602,8 @@ def render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, elapsed) -
         "",
         "## 3. Peer agreement (apples to apples)",
         "",
-        "J of each peer against `fuzzy_l1.simulate(replace(paper_scenario(case), t_end=T), gain)` "
-        "(RK4).",
+        "J of each peer against `fuzzy_l1.simulate(replace(paper_scenario(case, "
+        "integrator='rk4'), t_end=T), gain)` (RK4).",
         "",
         table(agree),
         "",
@@ -525,7 +616,7 @@ def render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, elapsed) -
         f"## 5. Paper PSO ({cfg.pso_particles} particles × {cfg.pso_target_iters} generations, "
         "multirate)",
         "",
-        "`fuzzy_l1.optimize(paper_scenario(1, integrator='multirate'), n_particles=150, "
+        "`fuzzy_l1.optimize(paper_scenario(1), n_particles=150, "
         "iters=100, rng=0, progress=False)` on all cores"
         + (
             "."
@@ -546,6 +637,25 @@ def render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, elapsed) -
             table([{k: v for k, v in tuned.items()}]),
             "",
         ]
+    out += [
+        "## 6. The defaults against the numba loop",
+        "",
+        f"The calls as a user writes them, {T:g} s, paper case 1: `simulate` records the "
+        "trajectory; `cost_batch` runs the hand-picked MFs in every row on all cores (time per "
+        "run = batch time ÷ rows). The numba loop is RK4 at dt = 1e-5 s on one thread. "
+        "Interleaved, best of the rounds.",
+        "",
+        table(dflt),
+        "",
+    ]
+    if repro:
+        out += [
+            "`fuzzy-l1 reproduce` wall time (a fresh process; the 40 s case 1–3 runs on the "
+            "multirate integrator):",
+            "",
+            table(repro),
+            "",
+        ]
     return "\n".join(out)
 
 
@@ -563,8 +673,15 @@ def main(argv=None) -> str:
         default=0.1,
         help="simulated seconds for the numpy/scikit-fuzzy peers (extrapolated to 8 s)",
     )
+    ap.add_argument(
+        "--reproduce",
+        choices=("full", "quick", "none"),
+        default=None,
+        help="time `fuzzy-l1 reproduce` (default full, none with --quick)",
+    )
     args = ap.parse_args(argv)
     cfg = make_config(args)
+    repro_mode = args.reproduce or ("none" if args.quick else "full")
 
     t_start = time.perf_counter()
     load0 = _load()
@@ -574,10 +691,11 @@ def main(argv=None) -> str:
     agree = bench_agreement(cfg)
     par = bench_parallel(cfg)
     pso, tuned = bench_pso(cfg, fit)
+    dflt = bench_defaults(cfg)
+    repro = bench_reproduce(repro_mode)
     load1 = _load()
-    text = render(
-        cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, time.perf_counter() - t_start
-    )
+    elapsed = time.perf_counter() - t_start
+    text = render(cfg, info, load0, load1, flc, fit, agree, par, pso, tuned, dflt, repro, elapsed)
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)

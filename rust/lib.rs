@@ -20,6 +20,7 @@
 
 pub mod batch;
 pub mod closed_loop;
+pub mod coverage;
 pub mod design;
 pub mod error;
 pub mod expr;

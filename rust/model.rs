@@ -5,6 +5,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::coverage::{self, Shape};
 use crate::design::{self, Pole};
 use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
 use crate::l1::L1Controller;
@@ -191,7 +192,12 @@ pub struct Model {
     pub schedule: ScheduleSpec,
     pub reference: Reference,
     pub timing: Timing,
+    /// The integrator the runs use: the one asked for, or RK4 at `dt` when the multirate
+    /// scheme was asked for with `fallback` on a shape it is not shown accurate on.
     pub integrator: IntegratorSpec,
+    /// Why the model runs RK4 although the multirate scheme was asked for (`None` when it
+    /// runs what was asked for).
+    pub integrator_note: Option<String>,
     pub sample_dt: f64,
     pub gamma1: f64,
     pub gamma2: f64,
@@ -428,6 +434,40 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
     Ok((plant, a, b, c))
 }
 
+/// Why a model asking for the multirate scheme (with `fallback`) runs RK4, or `None`.
+fn fallback_reason(
+    spec: &ModelSpec,
+    plant: &Plant,
+    am: &DMatrix<f64>,
+    filter: &Siso,
+) -> Option<String> {
+    let IntegratorSpec::Multirate(m) = &spec.integrator else {
+        return None;
+    };
+    if !m.fallback {
+        return None;
+    }
+    let mut poles = design::eigenvalues(am);
+    // The unmodeled block is part of the slow half too.
+    if let Some(u) = &plant.unmodeled {
+        poles.extend(u.block.poles());
+    }
+    let shape = Shape {
+        n: plant.n,
+        filter_order: filter.order(),
+        slow_rate: Shape::fastest(&poles),
+        macro_step: m.macro_step,
+        lag_channel: matches!(plant.channel, InputChannel::Lag { .. }),
+        late_jump: spec
+            .reference
+            .jump_times()
+            .into_iter()
+            .filter(|&t| t > 0.0 && t < spec.t_end)
+            .reduce(f64::min),
+    };
+    coverage::uncovered(&shape).map(|why| format!("multirate not used: {why}; RK4 at dt"))
+}
+
 impl Model {
     /// Validates `spec` and designs the controller (km, Am, P, kg).
     pub fn new(spec: &ModelSpec) -> Result<Self> {
@@ -499,6 +539,18 @@ impl Model {
             sigma_set: ProjectionSet::symmetric(l1.sigma_bound, l1.eps),
             filter,
         };
+        let (integrator, integrator_note, timing) =
+            match fallback_reason(spec, &plant, &am, &controller.filter) {
+                Some(reason) => {
+                    let rk4 = ModelSpec {
+                        integrator: IntegratorSpec::Rk4,
+                        ..spec.clone()
+                    };
+                    let timing = validate_timing(&rk4, slowest)?;
+                    (IntegratorSpec::Rk4, Some(reason), timing)
+                }
+                None => (spec.integrator, None, timing),
+            };
         let mut p_rows = Vec::with_capacity(n * n);
         for i in 0..n {
             for j in 0..n {
@@ -511,7 +563,8 @@ impl Model {
             schedule: spec.schedule.clone(),
             reference: spec.reference.clone(),
             timing,
-            integrator: spec.integrator,
+            integrator,
+            integrator_note,
             sample_dt: spec.sample_dt,
             gamma1: spec.gamma1,
             gamma2: spec.gamma2,

@@ -43,6 +43,9 @@ pub struct MultirateSettings {
     /// Length of the careful phase; `None` = [`STARTUP_DECAYS`]` / |Re p|` of the slowest
     /// pole of `Am`.
     pub startup_time: Option<f64>,
+    /// Integrate with RK4 at `dt` instead when the model's shape is outside what the
+    /// scheme is shown accurate on ([`crate::coverage`]).
+    pub fallback: bool,
 }
 
 impl Default for MultirateSettings {
@@ -55,6 +58,7 @@ impl Default for MultirateSettings {
             startup_ratio: 0.25,
             startup_correctors: 1,
             startup_time: None,
+            fallback: true,
         }
     }
 }

@@ -64,7 +64,7 @@ def test_fuzzy_gain_case2_8s_matches_scheduled_lsoda():
 @pytest.mark.parametrize("fuzzy", [False, True])
 def test_agrees_with_rk4_8s(case, fuzzy):
     gain = f.PAPER_REFERENCE_PARAMS if fuzzy else None
-    rk4 = f.simulate(f.paper_scenario(case), gain).cost
+    rk4 = f.simulate(f.paper_scenario(case, integrator="rk4"), gain).cost
     mr = f.simulate(_mr(case, 8.0), gain).cost
     assert mr == pytest.approx(rk4, rel=3e-7)
 
@@ -77,7 +77,7 @@ def test_case3_fixed_gain_diverges_and_fuzzy_stays_bounded():
     assert np.isfinite(fixed.cost) and fixed.cost > 1e12
     fuzzy = f.simulate(sc, f.PAPER_REFERENCE_PARAMS)
     assert not fuzzy.diverged
-    rk4 = f.simulate(f.paper_scenario(3), f.PAPER_REFERENCE_PARAMS)
+    rk4 = f.simulate(f.paper_scenario(3, integrator="rk4"), f.PAPER_REFERENCE_PARAMS)
     assert fuzzy.cost == pytest.approx(rk4.cost, rel=1e-6)
 
 
@@ -111,8 +111,10 @@ def test_reference_step_mid_run_matches_rk4():
     # moves J by 2.5e-5 between dt = 1e-5 and 5e-6 there (measured: multirate vs RK4 at
     # 5e-6, 6.7e-7 fixed and 2.6e-5 fuzzy).
     ref = f.Reference(kind="step", value=0.5, start=2.0)
-    rk4 = dataclasses.replace(f.paper_scenario(1, t_end=4.0), reference=ref, dt=5e-6)
-    mr = dataclasses.replace(rk4, integrator=f.Integrator(kind="multirate"))
+    rk4 = dataclasses.replace(
+        f.paper_scenario(1, t_end=4.0, integrator="rk4"), reference=ref, dt=5e-6
+    )
+    mr = dataclasses.replace(rk4, integrator=f.Integrator(kind="multirate", fallback=False))
     for gain, rel in ((None, 5e-6), (f.PAPER_REFERENCE_PARAMS, 1e-4)):
         a, b = f.simulate(rk4, gain), f.simulate(mr, gain)
         assert not a.diverged and not b.diverged
@@ -131,11 +133,12 @@ def test_reference_step_mid_run_matches_rk4():
 def test_other_filters_agree_with_fine_rk4(num, den, case):
     # The sub-step loop has a compact path for first-order filters and falls back to the
     # general right-hand side otherwise; both must track RK4 at half its reference step.
-    base = f.paper_scenario(case, t_end=2.0)
+    base = f.paper_scenario(case, t_end=2.0, integrator="rk4")
     sc = dataclasses.replace(base, l1=dataclasses.replace(base.l1, filter_num=num, filter_den=den))
     rk4 = f.simulate(dataclasses.replace(sc, dt=5e-6), f.PAPER_REFERENCE_PARAMS)
     mr = f.simulate(
-        dataclasses.replace(sc, integrator=f.Integrator(kind="multirate")), f.PAPER_REFERENCE_PARAMS
+        dataclasses.replace(sc, integrator=f.Integrator(kind="multirate", fallback=False)),
+        f.PAPER_REFERENCE_PARAMS,
     )
     assert not rk4.diverged and not mr.diverged
     assert mr.cost == pytest.approx(rk4.cost, rel=1e-7)

@@ -183,7 +183,7 @@ CASES = [
     ),
     (
         "multirate_ratio",
-        _edit(('kind = "rk4"', 'kind = "multirate"\nratio = 3.5')),
+        _edit(("ratio = 2.7", "ratio = 3.5")),
         E.OutOfRangeError,
         "integrator.ratio",
     ),

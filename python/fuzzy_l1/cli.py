@@ -34,7 +34,7 @@ from .errors import FuzzyL1Error
 __all__ = ["main", "build_parser"]
 
 
-def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
+def _add_case(p: argparse.ArgumentParser, integrator: str = "multirate") -> None:
     p.add_argument(
         "scenario",
         nargs="?",
@@ -44,13 +44,15 @@ def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
     )
     p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
     p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
-    p.add_argument("--dt", type=float, default=None, help="RK4 integration step in s")
+    p.add_argument(
+        "--dt", type=float, default=None, help="RK4 integration step in s (also the fallback's)"
+    )
     p.add_argument(
         "--integrator",
         choices=("rk4", "multirate"),
         default=None,
-        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}, "
-        "or the file's",
+        help=f"rk4 (reference, fixed step dt) or multirate (fast, RK4 at dt on shapes it is "
+        f"not checked on); default {integrator}, or the file's",
     )
     p.set_defaults(default_integrator=integrator)
 
@@ -86,7 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
-    _add_case(opt, integrator="multirate")
+    _add_case(opt)
     opt.add_argument("--particles", type=int, default=None, help="default 150 or the file's")
     opt.add_argument("--iters", type=int, default=None, help="default 100 or the file's")
     opt.add_argument("--seed", type=int, default=None, help="default 0 or the file's")

@@ -217,10 +217,10 @@ def optimize(
     ----------
     scenario
         The scenario whose :func:`~fuzzy_l1.simulation.cost_batch` cost is minimised.
-        ``None`` means ``presets.paper_scenario(1, integrator="multirate")`` (paper case
-        1, 8 s, the fast multirate integrator, which matches RK4 at 1e-5 s to ~1e-8 in J;
-        pass ``paper_scenario(1)`` for the RK4 reference). Ignored when ``objective`` is
-        given.
+        ``None`` means ``presets.paper_scenario(1)`` (paper case 1, 8 s, the fast
+        multirate integrator, which matches RK4 at 1e-5 s to ~1e-8 in J; pass
+        ``paper_scenario(1, integrator="rk4")`` for the RK4 reference). Ignored when
+        ``objective`` is given.
     n_particles, iters
         Population ``N >= 2`` and number of generations ``>= 1`` (total, counting
         generations restored from a checkpoint).
@@ -324,7 +324,7 @@ def optimize(
         from fuzzy_l1 import presets
 
         if scenario is None:
-            scenario = presets.paper_scenario(1, integrator="multirate")
+            scenario = presets.paper_scenario(1)
         if bounds is None:
             bounds = presets.PAPER_BOUNDS
         problem = "paper"
@@ -482,6 +482,9 @@ def optimize(
         gain=gain,
         output_mfs=output_mfs,
         scenario=scenario,
+        # The scheme the costs came from (RK4 where the multirate scheme falls back).
+        integrator=None if scenario is None else scenario.model.integrator,
+        integrator_note=None if scenario is None else scenario.model.integrator_note,
         settings=settings,
         elapsed=elapsed,
     )

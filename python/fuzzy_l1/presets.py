@@ -51,15 +51,16 @@ def paper_output_mfs(params) -> np.ndarray:
     return np.asarray(_core.paper_output_mfs(np.asarray(params, dtype=float)))
 
 
-def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Scenario:
+def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator=None) -> Scenario:
     """The paper's test case 1, 2 or 3 (SPEC §1) with horizon ``t_end`` (s).
 
     Read from the scenario file shipped with the package,
     ``fuzzy_l1/data/paper_case{case}.toml`` (see :func:`paper_case_path`; ``fuzzy-l1 init``
     copies them out as starting points).
 
-    ``integrator``: ``"rk4"`` (the reference, fixed step ``dt``), ``"multirate"`` (the
-    fast scheme with its default settings), or an :class:`Integrator`.
+    ``integrator``: ``None`` (the file's: the multirate scheme, macro step 1e-3 s, 2e-4 s
+    for case 3), ``"multirate"`` (the same), ``"rk4"`` (the reference, fixed step
+    ``dt``), or an :class:`Integrator`.
 
     Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.
     Case 2: time-varying ``f`` with unmodeled dynamics ``(s − 1)/(s² + 3s + 2)``.
@@ -71,7 +72,9 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
     if isinstance(case, bool) or case not in (1, 2, 3):
         raise OutOfRangeError(f"case: {case!r} is not one of 1, 2, 3", field="case")
     base = _paper_file_scenario(case)
-    if not isinstance(integrator, Integrator):
+    if integrator is None:
+        integrator = base.integrator
+    elif not isinstance(integrator, Integrator):
         integrator = _paper_integrator(case, integrator)
     return dataclasses.replace(base, t_end=t_end, integrator=integrator)
 
@@ -114,6 +117,6 @@ def paper_experiment_from_code(case: int):
         plant=plant,
         t_end=8.0,
         dt=2e-6 if case == 3 else 1e-5,
-        integrator=Integrator(kind="rk4"),
+        integrator=_paper_integrator(case, "multirate"),
     )
     return Experiment(sc, FuzzySpec.paper(), PsoSettings())

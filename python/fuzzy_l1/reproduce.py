@@ -131,7 +131,7 @@ def _tune(out: Path, plan: _Plan, from_result, seed, workers, progress):
         _say(progress, f"loaded the tuning result {from_result} (J = {res.fun:.6g})")
         return res, sc, f"loaded from `{Path(from_result).name}`", warning
     # Tuned like optimize()'s default: the multirate integrator (J within ~1e-8 of RK4).
-    sc = paper_scenario(1, integrator="multirate")
+    sc = paper_scenario(1)
     if plan.tune_t_end != sc.t_end:
         sc = dataclasses.replace(sc, t_end=plan.tune_t_end)
     _say(progress, f"PSO: {plan.n_particles} particles x {plan.iters} generations on {sc.name}")
@@ -240,7 +240,8 @@ def _settings_md(plan, res, tune_sc, source, warning, quick, seed, workers) -> s
         f"γ2 = {tune_sc.gamma2:g}",
         "- test runs: "
         + ", ".join(f"case {c}: {t:g} s" for c, t in plan.horizons.items())
-        + " (RK4, dt = 1e-5 s; 2e-6 s for case 3); r = cos 0.5t; fixed gain k = 20",
+        + " (multirate integrator, macro step 1e-3 s; 2e-4 s for case 3); r = cos 0.5t; "
+        "fixed gain k = 20",
         "- tracking windows: t ≥ t_after with t_after = 5 s for horizons ≥ 8 s, half the "
         "horizon for shorter (quick) runs",
     ]

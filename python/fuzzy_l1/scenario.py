@@ -311,17 +311,25 @@ class GainScheduleSettings:
 class Integrator:
     """How the loop is integrated.
 
+    ``kind="multirate"`` (the default): the plant on RK4 macro steps of ``macro_step`` s,
+    the fast adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors``
+    passes; during the first ``startup_time`` s (default ``6/|Re p|``) and after a
+    reference step, macro steps of ``startup_step`` s with ``startup_ratio`` and
+    ``startup_correctors``. The plant's macro step must stay small against its fastest
+    pole: ``|p|·macro_step`` at most 0.03 (1e-3 s for poles −21, 2e-4 s for −84). Agrees
+    with RK4 at a quarter of its step to 1e-6 in J on the shapes it is checked on, at a
+    fraction of the cost (docs/PERFORMANCE.md).
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
-    ``kind="multirate"``: the plant on RK4 macro steps of ``macro_step`` s, the fast
-    adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors`` passes;
-    during the first ``startup_time`` s (default ``6/|Re p|``) and after a reference step,
-    macro steps of ``startup_step`` s with ``startup_ratio`` and ``startup_correctors``.
-    The plant's macro step must stay small against its fastest pole: ``|p|·macro_step``
-    about 0.02 (1e-3 s for poles −21, 2e-4 s for −84). Agrees with stiff-solver references
-    to ~1e-7 in J on the paper cases at a fraction of the cost (docs/PERFORMANCE.md).
+
+    ``fallback`` (multirate only): on a shape outside what the scheme is checked on (plant
+    order above 2, filter order above 1, an input channel other than ``"lag"``, a
+    reference that jumps after ``t = 0``, ``|p|·macro_step`` above 0.03 for the poles of
+    ``Am`` and of the unmodeled block) the runs use RK4 at ``dt`` instead; ``Scenario.model.integrator`` / ``integrator_note`` and
+    ``SimResult.integrator`` / ``integrator_note`` say so. ``fallback=False`` runs the
+    multirate scheme regardless. ``kind="rk4"`` never switches.
     """
 
-    kind: Literal["rk4", "multirate"] = "rk4"
+    kind: Literal["rk4", "multirate"] = "multirate"
     macro_step: float = 1e-3
     ratio: float = 2.7
     correctors: int = 1
@@ -329,6 +337,7 @@ class Integrator:
     startup_ratio: float = 0.25
     startup_correctors: int = 1
     startup_time: float | None = None
+    fallback: bool = True
 
     def __post_init__(self) -> None:
         if self.kind not in ("rk4", "multirate"):
@@ -349,6 +358,12 @@ class Integrator:
             _set(self, name, int(value))
         if self.startup_time is not None:
             _set(self, "startup_time", _number(self.startup_time, "integrator.startup_time"))
+        if not isinstance(self.fallback, (bool, np.bool_)):
+            raise ConfigError(
+                f"integrator.fallback: expected true or false, got {self.fallback!r}",
+                field="integrator.fallback",
+            )
+        _set(self, "fallback", bool(self.fallback))
 
     def to_core(self) -> dict:
         return dataclasses.asdict(self)
@@ -361,7 +376,8 @@ class Scenario:
     Times in s: ``t_end`` horizon, ``dt`` integration step, ``sample_dt`` sampling period
     of the objective ``J = Σ gamma1·e² + gamma2·u²`` and of recorded trajectories. Both
     ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt`` (RK4)
-    or of ``integrator.startup_step`` (multirate).
+    or of ``integrator.startup_step`` (multirate; and of ``dt`` too where the multirate
+    scheme may fall back to RK4). ``integrator`` defaults to the multirate scheme.
     """
 
     name: str = "custom"

@@ -48,6 +48,7 @@ INTEGRATOR_FIELDS = {
         "startup_ratio",
         "startup_correctors",
         "startup_time",
+        "fallback",
     ),
 }
 PLANT_KEYS = ("A", "b", "c", "poles", "km", "nonlinearity", "nonlinearity_weights")
@@ -238,7 +239,7 @@ def _term(t: Table, base: Path) -> Reference:
 
 
 def _integrator(t: Table) -> Integrator:
-    kind = _kind(t, INTEGRATOR_FIELDS, "rk4")
+    kind = _kind(t, INTEGRATOR_FIELDS, "multirate")
     return Integrator(kind=kind, **{k: t.get(k) for k in INTEGRATOR_FIELDS[kind] if t.has(k)})
 
 

@@ -31,6 +31,9 @@ class SimResult:
     ``cost`` is the objective J (or the finite divergence penalty), ``metrics`` a dict of
     ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step), TV(u), k range and
     event counts.
+    ``integrator`` is the scheme the run used, ``"multirate"`` or ``"rk4"``;
+    ``integrator_note`` says why it is RK4 when the multirate scheme was asked for (its
+    fallback on shapes it is not checked on), else ``None``.
     """
 
     scenario: Scenario
@@ -51,6 +54,8 @@ class SimResult:
     metrics: dict[str, Any] = field(default_factory=dict)
     diverged: bool = False
     t_diverged: float | None = None
+    integrator: str = "rk4"
+    integrator_note: str | None = None
 
     @property
     def label(self) -> str:
@@ -106,6 +111,8 @@ def simulate(scenario: Scenario, gain=None) -> SimResult:
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
+        integrator=scenario.model.integrator,
+        integrator_note=scenario.model.integrator_note,
         **{k: raw[k] for k in _ARRAYS},
     )
 
@@ -138,7 +145,8 @@ def cost_batch(scenario: Scenario, params, *, workers: int | None = None) -> np.
     """Objective ``J`` of the paper FLC for every row of ``params`` (shape ``(n, 9)``),
     evaluated in parallel on ``workers`` threads (default: all cores, or
     ``RAYON_NUM_THREADS``). Returns shape ``(n,)``; diverging rows get the finite penalty
-    ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``."""
+    ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``. The integrator used is
+    ``scenario.model.integrator`` (with ``scenario.model.integrator_note``)."""
     scenario = _check_scenario(scenario)
     workers = _check_workers(workers)
     arr = np.asarray(params, dtype=float)

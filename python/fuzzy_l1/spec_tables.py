@@ -28,7 +28,7 @@ SECTION_NOTES = {
     "schedule": "k_fixed; fuzzy inputs e_n = min(kp|e|, 1), de_n = min(kd|de|, 1);\n"
     "the fuzzy gain acts while |e| > ke, updated every gain_period s (held between)",
     "reference": "r(t): cosine | sine | step | square | sum | expr | sampled",
-    "integrator": "rk4 (fixed step dt) | multirate",
+    "integrator": "multirate (default; RK4 at dt where it is not checked accurate) | rk4",
     "fuzzy": "Mamdani gain schedule; rules: rows = terms of inputs[1] (de) in rule_rows,\n"
     "columns = terms of inputs[0] (e) in rule_columns",
     "pso": "PSO over the 9 output parameters (SPEC 7); bounds default to PAPER_BOUNDS",

@@ -64,6 +64,15 @@ impl<'py> Section<'py> {
             .map_err(|_| CoreError::invalid(self.field(key), "must be a non-negative integer"))
     }
 
+    fn bool(&self, key: &str) -> Result<bool> {
+        let v = self.any(key)?;
+        // Only a real bool: 0/1 would hide a typo in a file.
+        match v.cast::<pyo3::types::PyBool>() {
+            Ok(b) => Ok(b.is_true()),
+            Err(_) => Err(CoreError::invalid(self.field(key), "must be true or false")),
+        }
+    }
+
     fn str(&self, key: &str) -> Result<String> {
         self.any(key)?
             .extract::<String>()
@@ -324,6 +333,10 @@ fn integrator(s: &Section<'_>) -> Result<IntegratorSpec> {
             startup_time: match s.optional("startup_time") {
                 None => None,
                 Some(_) => Some(s.f64("startup_time")?),
+            },
+            fallback: match s.optional("fallback") {
+                None => true,
+                Some(_) => s.bool("fallback")?,
             },
         }),
         _ => return Err(unknown(s.field("kind"), &kind, "rk4, multirate")),

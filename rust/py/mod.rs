@@ -24,7 +24,7 @@ use crate::error::CoreError;
 use crate::fuzzy::{
     paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
 };
-use crate::model::Model;
+use crate::model::{IntegratorSpec, Model};
 use crate::schedule::GainSchedule;
 use crate::simulate::simulate as core_simulate;
 
@@ -99,6 +99,22 @@ impl PyModel {
     #[getter]
     fn n_samples(&self) -> usize {
         self.inner.n_samples()
+    }
+
+    /// The integrator the runs use, "rk4" or "multirate": RK4 also when the multirate
+    /// scheme was asked for on a shape it is not shown accurate on (see integrator_note).
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        match self.inner.integrator {
+            IntegratorSpec::Rk4 => "rk4",
+            IntegratorSpec::Multirate(_) => "multirate",
+        }
+    }
+
+    /// Why the runs use RK4 although the multirate scheme was asked for; None otherwise.
+    #[getter]
+    fn integrator_note(&self) -> Option<String> {
+        self.inner.integrator_note.clone()
     }
 
     /// Ticks of the time grid over the horizon (RK4: steps of dt).

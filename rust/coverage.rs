@@ -1,0 +1,148 @@
+//! Where the multirate integrator is shown accurate, and the switch to RK4 elsewhere.
+//!
+//! The multirate scheme ([`crate::multirate`]) is checked against RK4 at a quarter of the
+//! scenario's stable step on the paper cases, the third-order example and seeded random
+//! scenarios (tests/test_multirate_default.py): `J` agrees within 1e-6 relative on the
+//! shapes admitted here. Measured outside them: plant order 3 (random companion-form
+//! plants: runs that disagree with RK4 on divergence), identity and gain input channels
+//! (errors up to 4e-5), a reference jump after the start (up to 4e-5) and second-order
+//! filters (2e-6). Outside them a run asking for the multirate scheme with
+//! `fallback` set integrates with RK4 at `dt` instead, and the model says why.
+
+use crate::design::Pole;
+
+/// Largest plant order the multirate scheme is shown accurate on.
+pub const MAX_ORDER: usize = 2;
+/// Largest order of the control-law filter `D(s)` it is shown accurate on.
+pub const MAX_FILTER_ORDER: usize = 1;
+/// Largest `|p| · macro_step` over the poles `p` of `Am` and of the unmodeled block: the
+/// plant predictor and corrector are RK4 steps of the slow block, accurate while its
+/// fastest mode is resolved (paper: 0.021 for poles −21 at 1 ms, 0.017 for −84 at 0.2 ms).
+pub const MAX_SLOW_RATE_STEP: f64 = 0.03;
+
+/// What the check reads of a model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    /// Plant order `n`.
+    pub n: usize,
+    /// Order of the filter `D(s)`.
+    pub filter_order: usize,
+    /// Largest modulus (rad/s) of the poles of `Am` and of the unmodeled block.
+    pub slow_rate: f64,
+    /// Macro step after start-up, s.
+    pub macro_step: f64,
+    /// The input channel is the lag `ω_a/(s + ω_a)`.
+    pub lag_channel: bool,
+    /// The first jump of the reference after `t = 0` within the horizon, s.
+    pub late_jump: Option<f64>,
+}
+
+impl Shape {
+    /// The largest modulus of `poles` (rad/s), 0 for none.
+    pub fn fastest(poles: &[Pole]) -> f64 {
+        poles.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max)
+    }
+}
+
+/// `None` when the multirate scheme is shown accurate on `shape`, else the reason it is
+/// not (a sentence naming the quantity and its limit).
+pub fn uncovered(shape: &Shape) -> Option<String> {
+    if shape.n > MAX_ORDER {
+        return Some(format!(
+            "plant order {} is above {MAX_ORDER}, the largest the multirate integrator is \
+             checked on",
+            shape.n
+        ));
+    }
+    if shape.filter_order > MAX_FILTER_ORDER {
+        return Some(format!(
+            "filter order {} is above {MAX_FILTER_ORDER}, the largest the multirate \
+             integrator is checked on",
+            shape.filter_order
+        ));
+    }
+    if !shape.lag_channel {
+        // Without the lag the plant reads u_ad, fast mode included, and the macro step
+        // samples it: measured errors in J up to 4e-5 (identity and gain channels).
+        return Some(
+            "the input channel is not a lag (the plant would read u_ad's fast mode \
+             unfiltered), which the multirate integrator is not checked accurate on"
+                .into(),
+        );
+    }
+    if let Some(t) = shape.late_jump {
+        return Some(format!(
+            "the reference jumps at t = {t} s after the start, which the multirate \
+             integrator is not checked accurate on"
+        ));
+    }
+    let product = shape.slow_rate * shape.macro_step;
+    if !(product <= MAX_SLOW_RATE_STEP) {
+        return Some(format!(
+            "|p|·macro_step = {:.1} rad/s · {} s = {product:.3} is above \
+             {MAX_SLOW_RATE_STEP} (fastest plant pole not resolved; a macro step of at most \
+             {:.3e} s would be)",
+            shape.slow_rate,
+            shape.macro_step,
+            MAX_SLOW_RATE_STEP / shape.slow_rate
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(re: f64, h: f64) -> Shape {
+        Shape {
+            n: 2,
+            filter_order: 1,
+            slow_rate: Shape::fastest(&[Pole { re, im: 0.743 }, Pole { re: -2.0, im: 0.0 }]),
+            macro_step: h,
+            lag_channel: true,
+            late_jump: None,
+        }
+    }
+
+    #[test]
+    fn paper_cases_are_covered() {
+        assert_eq!(uncovered(&paper(-21.0, 1e-3)), None);
+        assert_eq!(uncovered(&paper(-84.0, 2e-4)), None);
+    }
+
+    #[test]
+    fn each_limit_gives_its_reason() {
+        let fast = uncovered(&paper(-84.0, 1e-3)).expect("case 3 at 1 ms is not covered");
+        assert!(fast.contains("macro_step") && fast.contains("3.571e-4"), "{fast}");
+        let order = uncovered(&Shape {
+            n: 3,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(order.contains("plant order 3"), "{order}");
+        let filter = uncovered(&Shape {
+            filter_order: 2,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(filter.contains("filter order 2"), "{filter}");
+        let gain = uncovered(&Shape {
+            lag_channel: false,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(gain.contains("input channel is not a lag"), "{gain}");
+        let jump = uncovered(&Shape {
+            late_jump: Some(2.0),
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(jump.contains("t = 2 s"), "{jump}");
+        let nan = Shape {
+            slow_rate: f64::NAN,
+            ..paper(-21.0, 1e-3)
+        };
+        assert!(uncovered(&nan).is_some());
+    }
+}
