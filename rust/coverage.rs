@@ -5,8 +5,8 @@
 //! scenarios (tests/test_multirate_default.py): `J` agrees within 1e-6 relative on the
 //! shapes admitted here. Measured outside them: plant order 3 (random companion-form
 //! plants: runs that disagree with RK4 on divergence), identity and gain input channels
-//! (errors up to 4e-5), a reference jump after the start (up to 4e-5) and second-order
-//! filters (2e-6). Outside them a run asking for the multirate scheme with
+//! (errors up to 4e-5), a reference jump after the start (up to 4e-5), a second-order
+//! filter (2e-6) and first-order filters with a pole, `c/(s + a)` (1.4e-6). Outside them a run asking for the multirate scheme with
 //! `fallback` set integrates with RK4 at `dt` instead, and the model says why.
 
 use crate::design::Pole;
@@ -27,6 +27,8 @@ pub struct Shape {
     pub n: usize,
     /// Order of the filter `D(s)`.
     pub filter_order: usize,
+    /// The filter is `c/s` (first order, pole at 0), the form it is shown accurate on.
+    pub integrating_filter: bool,
     /// Largest modulus (rad/s) of the poles of `Am` and of the unmodeled block.
     pub slow_rate: f64,
     /// Macro step after start-up, s.
@@ -76,6 +78,13 @@ pub fn uncovered(shape: &Shape) -> Option<String> {
              integrator is not checked accurate on"
         ));
     }
+    if !shape.integrating_filter {
+        return Some(
+            "the filter is not of the form c/s, which the multirate integrator is checked \
+             accurate on"
+                .into(),
+        );
+    }
     let product = shape.slow_rate * shape.macro_step;
     if !(product <= MAX_SLOW_RATE_STEP) {
         return Some(format!(
@@ -98,6 +107,7 @@ mod tests {
         Shape {
             n: 2,
             filter_order: 1,
+            integrating_filter: true,
             slow_rate: Shape::fastest(&[Pole { re, im: 0.743 }, Pole { re: -2.0, im: 0.0 }]),
             macro_step: h,
             lag_channel: true,
@@ -114,7 +124,10 @@ mod tests {
     #[test]
     fn each_limit_gives_its_reason() {
         let fast = uncovered(&paper(-84.0, 1e-3)).expect("case 3 at 1 ms is not covered");
-        assert!(fast.contains("macro_step") && fast.contains("3.571e-4"), "{fast}");
+        assert!(
+            fast.contains("macro_step") && fast.contains("3.571e-4"),
+            "{fast}"
+        );
         let order = uncovered(&Shape {
             n: 3,
             ..paper(-21.0, 1e-3)
@@ -127,6 +140,12 @@ mod tests {
         })
         .unwrap();
         assert!(filter.contains("filter order 2"), "{filter}");
+        let pole = uncovered(&Shape {
+            integrating_filter: false,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(pole.contains("c/s"), "{pole}");
         let gain = uncovered(&Shape {
             lag_channel: false,
             ..paper(-21.0, 1e-3)

@@ -306,11 +306,10 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
     check_positive("t_end", spec.t_end)?;
     check_positive("sample_dt", spec.sample_dt)?;
     check_positive("schedule.gain_period", spec.schedule.gain_period)?;
+    // dt is checked for the multirate scheme too: it is the step of its RK4 fallback.
+    check_positive("dt", spec.dt)?;
     let (tick, tick_field, ticks_per_step, startup_time) = match &spec.integrator {
-        IntegratorSpec::Rk4 => {
-            check_positive("dt", spec.dt)?;
-            (spec.dt, "dt", 1, 0.0)
-        }
+        IntegratorSpec::Rk4 => (spec.dt, "dt", 1, 0.0),
         IntegratorSpec::Multirate(m) => {
             validate_multirate(m)?;
             let per = ratio("integrator.macro_step", m.macro_step, m.startup_step)?;
@@ -455,6 +454,7 @@ fn fallback_reason(
     let shape = Shape {
         n: plant.n,
         filter_order: filter.order(),
+        integrating_filter: filter.first_order().is_some_and(|(_, a)| a == 0.0),
         slow_rate: Shape::fastest(&poles),
         macro_step: m.macro_step,
         lag_channel: matches!(plant.channel, InputChannel::Lag { .. }),

@@ -28,7 +28,7 @@ SIGMA_BOUND = 100.0
 
 @pytest.fixture(scope="module")
 def fixed_8s():
-    return {case: f.simulate(f.paper_scenario(case)) for case in (1, 2)}
+    return {case: f.simulate(f.paper_scenario(case, integrator="rk4")) for case in (1, 2)}
 
 
 def assert_estimates_in_sets(r):
@@ -81,7 +81,10 @@ def test_estimates_stay_in_their_sets(case, fixed_8s):
 
 @pytest.mark.parametrize("case", [1, 2])
 def test_bounded_cases_do_not_diverge(case, fixed_8s):
-    for r in (fixed_8s[case], f.simulate(f.paper_scenario(case), f.PAPER_REFERENCE_PARAMS)):
+    for r in (
+        fixed_8s[case],
+        f.simulate(f.paper_scenario(case, integrator="rk4"), f.PAPER_REFERENCE_PARAMS),
+    ):
         assert not r.diverged
         assert r.t_diverged is None
         assert len(r.t) == 801 and r.t[-1] == pytest.approx(8.0, abs=1e-12)
@@ -94,7 +97,7 @@ def test_bounded_cases_do_not_diverge(case, fixed_8s):
 # Case 3: fixed gain diverges, fuzzy gain stays bounded
 # --------------------------------------------------------------------------------------------
 def test_case3_fixed_gain_diverges():
-    sc = f.paper_scenario(3)
+    sc = f.paper_scenario(3, integrator="rk4")
     r = f.simulate(sc)
     assert r.diverged
     td = r.t_diverged
@@ -116,15 +119,19 @@ def test_case3_fixed_gain_diverges():
 
 def test_divergence_penalty_orders_by_time():
     """Same divergence, longer nominal horizon ⇒ the penalty formula uses that T."""
-    sc = dataclasses.replace(f.paper_scenario(3), t_end=4.0)
+    sc = dataclasses.replace(f.paper_scenario(3, integrator="rk4"), t_end=4.0)
     r = f.simulate(sc)
     assert r.diverged
-    assert r.t_diverged == pytest.approx(f.simulate(f.paper_scenario(3)).t_diverged, abs=0)
+    assert r.t_diverged == pytest.approx(
+        f.simulate(f.paper_scenario(3, integrator="rk4")).t_diverged, abs=0
+    )
     assert r.cost == pytest.approx(1e12 * (2.0 - r.t_diverged / 4.0), rel=1e-12)
 
 
 def test_case3_fuzzy_gain_stays_bounded():
-    r = f.simulate(f.paper_scenario(3), f.PAPER_REFERENCE_PARAMS)  # 4e6 steps, ~2 s
+    r = f.simulate(
+        f.paper_scenario(3, integrator="rk4"), f.PAPER_REFERENCE_PARAMS
+    )  # 4e6 steps, ~2 s
     assert not r.diverged and r.t_diverged is None
     assert len(r.t) == 801
     assert np.max(np.abs(r.x)) < 5.0  # observed 2.11
@@ -148,7 +155,7 @@ ARRAYS = ("t", "r", "y", "e", "u", "u_ad", "k", "x", "x_hat", "omega_hat", "thet
     [(1, None, 2.0), (2, "paper", 2.0), (3, None, 8.0), (3, "paper", 0.5)],
 )
 def test_simulation_is_deterministic(case, gain, t_end):
-    sc = dataclasses.replace(f.paper_scenario(case), t_end=t_end)
+    sc = dataclasses.replace(f.paper_scenario(case, integrator="rk4"), t_end=t_end)
     g = f.PAPER_REFERENCE_PARAMS if gain == "paper" else None
     a, b = f.simulate(sc, g), f.simulate(sc, g)
     for name in ARRAYS:
@@ -161,7 +168,7 @@ def test_simulation_is_deterministic(case, gain, t_end):
 
 
 def test_cost_batch_matches_simulate_bit_for_bit():
-    sc = dataclasses.replace(f.paper_scenario(2), t_end=2.0)
+    sc = dataclasses.replace(f.paper_scenario(2, integrator="rk4"), t_end=2.0)
     params = np.array([f.PAPER_REFERENCE_PARAMS] * 4, dtype=float)
     params[1, 6] = 3.5
     params[2, 8] = 1.3

@@ -35,7 +35,7 @@ def test_design_matches_spec():
 
 
 def test_simresult_arrays_and_metrics():
-    sc = f.paper_scenario(1, t_end=0.5)
+    sc = f.paper_scenario(1, t_end=0.5, integrator="rk4")
     res = f.simulate(sc)
     n = sc.n_samples
     for name in ("t", "r", "y", "e", "u", "u_ad", "k", "omega_hat", "theta_hat", "sigma_hat"):

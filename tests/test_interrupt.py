@@ -12,7 +12,7 @@ import pytest
 
 SCRIPT = r"""
 import sys, time, numpy as np, fuzzy_l1 as f
-sc = f.paper_scenario(1, t_end=40.0)
+sc = f.paper_scenario(1, t_end=40.0, integrator="rk4")
 params = np.tile(f.PAPER_REFERENCE_PARAMS, (64, 1))
 print("ready", flush=True)
 try:

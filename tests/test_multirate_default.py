@@ -77,7 +77,7 @@ def test_third_order_example_is_accurate_but_not_the_default():
 def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.Scenario:
     """A valid scenario of the shapes the multirate scheme is the default for: plant
     order 1 or 2 in companion form, stable poles with |p| ≤ 29, a lag input channel,
-    first-order filters, built-in and expression nonlinearities, references without jumps after
+    filters ``c/s``, built-in and expression nonlinearities, references without jumps after
     t = 0, with or without an unmodeled block, k_fixed in [10, 30]."""
     n = int(rng.integers(1, 3))
     a = np.zeros((n, n))
@@ -106,8 +106,7 @@ def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.S
             nonlinearity += " + 0.5*z"
     omega_a = float(rng.uniform(40, 120))
     chan = f.InputChannel(kind="lag", omega_a=omega_a)
-    filters = [((1.0,), (1.0, 0.0)), ((1.0,), (1.0, 2.0)), ((5.0,), (1.0, 5.0))]
-    num, den = filters[int(rng.choice(3, p=[0.6, 0.2, 0.2]))]
+    num, den = (float(rng.uniform(0.5, 2.0)),), (1.0, 0.0)
     ref_kind = str(rng.choice(["cosine", "sine", "step", "sum"]))
     amp, om = float(rng.uniform(0.5, 1.5)), float(rng.uniform(0.3, 2.0))
     ref = {
@@ -130,7 +129,7 @@ def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.S
         nonlinearity_weights=weights,
     )
     return f.Scenario(
-        name=f"random {i}: n={n} {nl_kind} lag {omega_a:.0f} filter {den} ref={ref_kind} "
+        name=f"random {i}: n={n} {nl_kind} lag {omega_a:.0f} filter {num[0]:.2f}/s ref={ref_kind} "
         f"unmodeled={unmodeled is not None}",
         plant=plant,
         l1=f.L1Settings(filter_num=num, filter_den=den),
@@ -174,6 +173,8 @@ def _fallback_cases():
     yield "macro_step", fast
     l1 = dataclasses.replace(base.l1, filter_num=(100.0,), filter_den=(1.0, 100.0, 0.0))
     yield "filter order 2", dataclasses.replace(base, l1=l1)
+    l1 = dataclasses.replace(base.l1, filter_num=(5.0,), filter_den=(1.0, 5.0))
+    yield "c/s", dataclasses.replace(base, l1=l1)
 
 
 @pytest.mark.parametrize(("why", "sc"), list(_fallback_cases()), ids=lambda v: str(v)[:20])

@@ -64,7 +64,7 @@ def peak_rel(a, b) -> float:
 
 
 def scenario(case: int, **changes) -> f.Scenario:
-    return dataclasses.replace(f.paper_scenario(case), **changes)
+    return dataclasses.replace(f.paper_scenario(case, integrator="rk4"), **changes)
 
 
 # --------------------------------------------------------------------------------------------
@@ -72,7 +72,7 @@ def scenario(case: int, **changes) -> f.Scenario:
 # --------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("case", [1, 2, 3])
 def test_design_matches_independent_computation(case):
-    d = f.paper_scenario(case).describe()
+    d = f.paper_scenario(case, integrator="rk4").describe()
     ref = design(paper_poles(case))
     np.testing.assert_allclose(d["km"], ref.km, rtol=1e-9, atol=0)
     np.testing.assert_allclose(d["Am"], ref.Am, rtol=1e-9, atol=0)
@@ -91,7 +91,7 @@ def test_design_matches_independent_computation(case):
 
 def test_scenario_constants_are_the_ones_the_reference_uses():
     for case in (1, 2, 3):
-        sc = f.paper_scenario(case)
+        sc = f.paper_scenario(case, integrator="rk4")
         assert sc.l1.gamma == GAMMA
         assert sc.l1.omega_bounds == (0.1, 10.0)
         assert (sc.l1.theta_bound, sc.l1.sigma_bound, sc.l1.eps) == (10.0, 100.0, 0.1)
@@ -268,7 +268,7 @@ def test_fuzzy_gain_matches_independent_mamdani(i):
 
 
 def test_fuzzy_gain_case1_8s_matches_scheduled_lsoda():
-    sc = f.paper_scenario(1)
+    sc = f.paper_scenario(1, integrator="rk4")
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, f.PAPER_REFERENCE_PARAMS)
     # The reference schedule uses the independent FLC, not FuzzyGain.evaluate.
@@ -282,7 +282,7 @@ def test_fuzzy_gain_case1_8s_matches_scheduled_lsoda():
 
 
 def test_fuzzy_gain_case3_1s_matches_scheduled_lsoda():
-    sc = f.paper_scenario(3)
+    sc = f.paper_scenario(3, integrator="rk4")
     assert sc.dt == 2e-6
     sc = dataclasses.replace(sc, t_end=1.0)
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
@@ -294,7 +294,7 @@ def test_fuzzy_gain_case3_1s_matches_scheduled_lsoda():
 
 @pytest.mark.slow
 def test_fuzzy_gain_case3_8s_matches_scheduled_lsoda():
-    sc = f.paper_scenario(3)
+    sc = f.paper_scenario(3, integrator="rk4")
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, g)
     ref = run_scheduled(3, sc.t_end, independent_flc(f.PAPER_REFERENCE_PARAMS))
@@ -305,7 +305,7 @@ def test_fuzzy_gain_case3_8s_matches_scheduled_lsoda():
 @pytest.mark.parametrize("case", [1, 2])
 def test_fixed_gain_8s_matches_lsoda(case):
     """SPEC §6: at dt = 1e-5, J (8 s) is within ~3e-8 of LSODA (rtol = atol = 1e-10)."""
-    sc = f.paper_scenario(case)
+    sc = f.paper_scenario(case, integrator="rk4")
     r = f.simulate(sc)
     ref = run_fixed(case, sc.t_end)
     assert r.cost == pytest.approx(ref["cost"], rel=1e-6)
@@ -315,14 +315,14 @@ def test_fixed_gain_8s_matches_lsoda(case):
 
 def test_paper_costs_8s():
     """SPEC §6 values (Rust only): case 1, 8 s, J ≈ 47.156 (fuzzy) and ≈ 339.844 (fixed)."""
-    sc = f.paper_scenario(1)
+    sc = f.paper_scenario(1, integrator="rk4")
     assert f.simulate(sc, f.PAPER_REFERENCE_PARAMS).cost == pytest.approx(47.156, rel=1e-4)
     assert f.simulate(sc).cost == pytest.approx(339.844, rel=1e-4)
 
 
 def test_fuzzy_switch_property():
     """k ≠ k_fixed (the FLC output, ≤ 12) while |e| > 0.1 at an update, exactly 20 otherwise."""
-    sc = f.paper_scenario(1)
+    sc = f.paper_scenario(1, integrator="rk4")
     r = f.simulate(sc, f.PAPER_REFERENCE_PARAMS)
     # Every sample but the last is an update instant (the last shows the held gain).
     e, k = r.e[:-1], r.k[:-1]
@@ -340,7 +340,7 @@ def test_fuzzy_switch_property():
 
 def test_gain_sequence_is_a_function_of_sampled_state():
     """r.k at the samples equals FuzzyGain.evaluate at the sampled e and ė (same instant)."""
-    sc = f.paper_scenario(1)
+    sc = f.paper_scenario(1, integrator="rk4")
     g = f.FuzzyGain.paper(f.PAPER_REFERENCE_PARAMS)
     r = f.simulate(sc, g)
     de = -0.5 * np.sin(0.5 * r.t) - r.x[:, 1]
@@ -357,7 +357,7 @@ def test_gain_sequence_is_a_function_of_sampled_state():
 # Case 3, fixed gain: the divergence is physical (the reference diverges too)
 # --------------------------------------------------------------------------------------------
 def test_case3_fixed_gain_matches_reference_until_blow_up():
-    r = f.simulate(f.paper_scenario(3))
+    r = f.simulate(f.paper_scenario(3, integrator="rk4"))
     assert r.diverged
     ref = run_fixed(3, 0.11)  # ≈ 5 s; Rust has samples up to 0.11 s
     n = len(ref["t"])
@@ -376,7 +376,7 @@ def test_case3_fixed_gain_matches_reference_until_blow_up():
 def test_case3_fixed_gain_reference_divergence_time():
     """The reference crosses |x|∞ = 1e6 where Rust flags divergence (measured 0.119003 vs
     0.118998 s). About 4–6 minutes: LSODA needs ~1.4e7 RHS calls near the blow-up."""
-    r = f.simulate(f.paper_scenario(3))
+    r = f.simulate(f.paper_scenario(3, integrator="rk4"))
     t_ref = divergence_time(3, 0.3)
     assert t_ref is not None
     assert r.t_diverged == pytest.approx(t_ref, abs=5e-5)

@@ -324,7 +324,7 @@ def optimize(
         from fuzzy_l1 import presets
 
         if scenario is None:
-            scenario = presets.paper_scenario(1)
+            scenario = presets.paper_scenario(1, integrator="multirate")
         if bounds is None:
             bounds = presets.PAPER_BOUNDS
         problem = "paper"
@@ -483,8 +483,8 @@ def optimize(
         output_mfs=output_mfs,
         scenario=scenario,
         # The scheme the costs came from (RK4 where the multirate scheme falls back).
-        integrator=None if scenario is None else scenario.model.integrator,
-        integrator_note=None if scenario is None else scenario.model.integrator_note,
+        integrator=getattr(getattr(scenario, "model", None), "integrator", None),
+        integrator_note=getattr(getattr(scenario, "model", None), "integrator_note", None),
         settings=settings,
         elapsed=elapsed,
     )

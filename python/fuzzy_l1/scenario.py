@@ -322,7 +322,7 @@ class Integrator:
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
 
     ``fallback`` (multirate only): on a shape outside what the scheme is checked on (plant
-    order above 2, filter order above 1, an input channel other than ``"lag"``, a
+    order above 2, a filter other than ``c/s``, an input channel other than ``"lag"``, a
     reference that jumps after ``t = 0``, ``|p|·macro_step`` above 0.03 for the poles of
     ``Am`` and of the unmodeled block) the runs use RK4 at ``dt`` instead; ``Scenario.model.integrator`` / ``integrator_note`` and
     ``SimResult.integrator`` / ``integrator_note`` say so. ``fallback=False`` runs the
