@@ -21,8 +21,9 @@ best of N; ratios are what to quote, the machine is shared and noisy):
 6. The defaults: ``simulate(paper_scenario(1))`` and ``cost_batch(paper_scenario(1), P)``
    exactly as a user calls them (multirate integrator, trajectory recorded, all cores)
    against the numba RK4 loop, interleaved, and the wall time of ``fuzzy-l1 reproduce``
-   (``--reproduce full|quick|none``: full = the paper PSO and the 40 s runs, then again
-   from its result.json, which times the simulations and figures alone).
+   (``--reproduce full|sims|quick|none``: full = the paper PSO and the 40 s runs, then
+   again from its result.json, which times the simulations and figures alone; sims = a
+   quick run, then the full-size 40 s runs from its result).
 
 Usage: ``python benches/compare.py [--full-pso] [--quick] [--out benches/RESULTS.md]``.
 ``--quick`` is a smoke mode (tiny horizons, few points, a 4 × 2 PSO) whose numbers mean
@@ -435,15 +436,19 @@ def bench_reproduce(mode: str) -> list[dict]:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
         base = [sys.executable, "-m", "fuzzy_l1", "reproduce", "--out", str(out), "--no-progress"]
-        runs = [("`fuzzy-l1 reproduce" + (" --quick`" if mode == "quick" else "`"), [])]
+        first_quick = mode in ("quick", "sims")
+        runs = [("`fuzzy-l1 reproduce" + (" --quick`" if first_quick else "`"), [])]
         runs.append(
             (
-                "the same `--from` its result.json (simulations and figures only)",
+                "`fuzzy-l1 reproduce"
+                + (" --quick" if mode == "quick" else "")
+                + " --from` that result.json (PSO skipped: simulations, figures, report)",
                 ["--from", str(out / "result.json")],
             )
         )
         for label, extra in runs:
-            args = base + (["--quick"] if mode == "quick" else []) + extra
+            quick = first_quick if not extra else mode == "quick"
+            args = base + (["--quick"] if quick else []) + extra
             if extra:
                 args[args.index(str(out))] = str(Path(tmp) / "again")
             t0 = time.perf_counter()
@@ -675,9 +680,10 @@ def main(argv=None) -> str:
     )
     ap.add_argument(
         "--reproduce",
-        choices=("full", "quick", "none"),
+        choices=("full", "sims", "quick", "none"),
         default=None,
-        help="time `fuzzy-l1 reproduce` (default full, none with --quick)",
+        help="time `fuzzy-l1 reproduce`: full; sims (a quick run, then the full-size "
+        "simulations from its result); quick; none (default full, none with --quick)",
     )
     args = ap.parse_args(argv)
     cfg = make_config(args)
