@@ -90,7 +90,9 @@ def show_file(exp) -> None:
 
         print(f", r = {ref.expr}, dr/dt = {ref.rate_expr or rate(ref.expr)}", end="")
     print()
-    print(f"integrator: {sc.integrator.kind}; samples: {sc.n_samples} every {sc.sample_dt} s")
+    print(f"integrator: {sc.model.integrator}; samples: {sc.n_samples} every {sc.sample_dt} s")
+    if sc.model.integrator_note:
+        print(f"  ({sc.model.integrator_note})")
     if exp.fuzzy is None:
         print("fuzzy: none in the file (--gain fuzzy uses the paper's controller)")
     else:
