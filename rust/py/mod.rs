@@ -9,6 +9,8 @@ mod convert;
 mod errors;
 mod expr;
 mod fuzzy;
+mod kinds;
+mod paper;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -18,15 +20,15 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch;
-use crate::design;
+use crate::control::design;
 use crate::error::CoreError;
 use crate::fuzzy::{
     paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
 };
+use crate::model::schedule::GainSchedule;
 use crate::model::{IntegratorSpec, Model};
-use crate::schedule::GainSchedule;
-use crate::simulate::simulate as core_simulate;
+use crate::run::batch;
+use crate::run::simulate::simulate as core_simulate;
 
 use errors::{to_pyerr, IntoPyResult};
 use fuzzy::PyFuzzySystem;
@@ -312,7 +314,7 @@ fn project(lower: f64, upper: f64, eps: f64, p: f64, y: f64) -> PyResult<f64> {
             "needs lower < upper and eps > 0",
         )));
     }
-    Ok(crate::projection::ProjectionSet::new(lower, upper, eps).project(p, y))
+    Ok(crate::control::projection::ProjectionSet::new(lower, upper, eps).project(p, y))
 }
 
 #[pymodule]
@@ -330,6 +332,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("paper_output_mfs", f)?;
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
+    paper::register(m)?;
+    kinds::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
