@@ -11,9 +11,9 @@ best of N; ratios are what to quote, the machine is shared and noisy):
    loop on a short horizon, **extrapolated linearly** to 8 s; the numba loop over the
    full 8 s), with ``J`` and its relative difference to fuzzy_l1's RK4.
 3. Peer agreement: each peer's ``J`` on a short horizon, cases 1 and 2, against
-   ``fuzzy_l1.simulate(replace(paper_scenario(case), t_end=T), gain)`` (RK4); should be
-   ≲ 1e-6 relative (the same algorithm, so in practice ~1e-15, or ~1e-7 for the sampled
-   scikit-fuzzy centroid).
+   ``fuzzy_l1.simulate(replace(paper_scenario(case, integrator="rk4"), t_end=T), gain)``;
+   should be ≲ 1e-6 relative (the same algorithm, so in practice ~1e-15, or ~1e-7 for the
+   sampled scikit-fuzzy centroid).
 4. Parallel efficiency of ``cost_batch`` (150 seeded random particles, multirate, 8 s)
    with ``workers=1`` and ``workers=2``.
 5. The paper PSO (150 particles × 100 generations, multirate): with ``--full-pso`` the

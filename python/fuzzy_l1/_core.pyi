@@ -167,6 +167,7 @@ class IntegratorSpec(TypedDict, total=False):
     startup_ratio: float
     startup_correctors: int
     startup_time: float | None
+    fallback: bool
 
 @type_check_only
 class ModelSpec(TypedDict):
@@ -204,6 +205,10 @@ class Model:
     def n_samples(self) -> int: ...
     @property
     def n_ticks(self) -> int: ...
+    @property
+    def integrator(self) -> Literal["rk4", "multirate"]: ...
+    @property
+    def integrator_note(self) -> str | None: ...
 
 # ------------------------------------------------------------------------- fuzzy systems
 @type_check_only

@@ -419,7 +419,7 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
         def to_dict(self) -> dict:
             return {"case": 1, "t_final": 8.0}
 
-    def paper_scenario(case: int, integrator: str = "rk4") -> FakeScenario:
+    def paper_scenario(case: int, integrator: str | None = None) -> FakeScenario:
         calls["scenario"].append((case, integrator))
         return FakeScenario()
 
@@ -449,7 +449,7 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
             monkeypatch.setattr(mod, name, value)
 
     res = optimize(n_particles=6, iters=3, rng=1, workers=2, progress=False)
-    assert calls["scenario"] == [(1, "multirate")]
+    assert calls["scenario"] == [(1, None)]  # the shipped file's integrator: multirate
     assert calls["cost"] == [("FakeScenario", (6, 9), 2)] * 3
     assert res.problem == "paper" and res.gain == ("gain", tuple(res.x))
     assert res.output_mfs.shape == (5, 3) and isinstance(res.scenario, FakeScenario)
