@@ -26,7 +26,7 @@ use crate::fuzzy::{
     paper_output_mfs, paper_params_from_slice, PAPER_BOUNDS, PAPER_REFERENCE_PARAMS,
 };
 use crate::model::schedule::GainSchedule;
-use crate::model::{IntegratorSpec, Model};
+use crate::model::{IntegratorSpec, Model, ModelSpec};
 use crate::run::batch;
 use crate::run::simulate::simulate as core_simulate;
 
@@ -293,6 +293,18 @@ fn cost<'py>(
     })
 }
 
+/// The core's own definition of paper case 1, 2 or 3 (`ModelSpec::paper`: 8 s, the
+/// multirate integrator; RK4 for case 3), designed; the package defines the cases by its shipped files,
+/// and a test checks the two agree.
+#[pyfunction]
+fn paper_model(case: u32) -> PyResult<PyModel> {
+    let spec = ModelSpec::paper(case).into_py_result()?;
+    let model = Model::new(&spec).into_py_result()?;
+    Ok(PyModel {
+        inner: Arc::new(model),
+    })
+}
+
 /// The five paper output triangles (rows Z, VS, S, L, VL) from the 9 parameters.
 #[pyfunction]
 fn py_paper_output_mfs(params: Vec<f64>) -> PyResult<Vec<[f64; 3]>> {
@@ -332,6 +344,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("paper_output_mfs", f)?;
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
+    m.add_function(wrap_pyfunction!(paper_model, m)?)?;
     paper::register(m)?;
     kinds::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -10,10 +10,6 @@ use crate::fuzzy::paper::{
     PAPER_PARAM_NAMES, PAPER_RULE_TABLE, PAPER_TABLE_ORDER, PAPER_TERMS,
 };
 use crate::fuzzy::DEFAULT_RESOLUTION;
-use crate::model::{Model, ModelSpec};
-
-use super::errors::IntoPyResult;
-use super::PyModel;
 
 /// The five output triangles `[l, c, h]` (Z, VS, S, L, VL) of the tied family from the 9
 /// parameters, without the bounds check of `paper_output_mfs` (any 9 numbers).
@@ -22,22 +18,9 @@ fn paper_family_mfs(params: [f64; 9]) -> Vec<Vec<f64>> {
     paper_output_mfs(&params).map(|t| t.to_vec()).to_vec()
 }
 
-/// The core's own definition of paper case 1, 2 or 3 (`ModelSpec::paper`: 8 s, the
-/// multirate integrator; RK4 for case 3), designed; the package defines the cases by its shipped files,
-/// and a test checks the two agree.
-#[pyfunction]
-fn paper_model(case: u32) -> PyResult<PyModel> {
-    let spec = ModelSpec::paper(case).into_py_result()?;
-    let model = Model::new(&spec).into_py_result()?;
-    Ok(PyModel {
-        inner: std::sync::Arc::new(model),
-    })
-}
-
 /// Adds the paper constants to the module `m`.
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_family_mfs, m)?)?;
-    m.add_function(wrap_pyfunction!(paper_model, m)?)?;
     m.add("PAPER_PARAM_NAMES", PAPER_PARAM_NAMES.to_vec())?;
     m.add("PAPER_TERMS", PAPER_TERMS.to_vec())?;
     m.add(
