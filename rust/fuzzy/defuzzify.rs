@@ -13,6 +13,7 @@
 
 use super::mf::MembershipFn;
 use super::operators::{Aggregation, Defuzzifier, Implication};
+use super::quadrature::area_and_moment;
 
 /// The aggregated output set of one evaluation: each output term implied at its level,
 /// combined pointwise, restricted to the universe.
@@ -39,11 +40,16 @@ impl AggregatedSet<'_> {
                 let v = self.implication.apply(level, mf.eval(y));
                 acc = match self.aggregation {
                     Aggregation::Max => acc.max(v),
-                    Aggregation::BoundedSum => acc + v,
+                    Aggregation::BoundedSum | Aggregation::Sum => acc + v,
+                    Aggregation::ProbOr => acc + v - acc * v,
                 };
             }
         }
-        acc.min(1.0)
+        // Only the bounded sum caps; max and probor stay in [0, 1] by themselves.
+        match self.aggregation {
+            Aggregation::Sum => acc,
+            _ => acc.min(1.0),
+        }
     }
 }
 
@@ -95,7 +101,8 @@ pub(crate) fn defuzzify(
     scratch: &mut Scratch,
 ) -> Option<f64> {
     scratch.active.clear();
-    let mut exact = true;
+    // Probor of two lines is a parabola: not piecewise linear.
+    let mut exact = set.aggregation != Aggregation::ProbOr;
     for (k, (&level, mf)) in set.levels.iter().zip(set.terms).enumerate() {
         if level > 0.0 {
             scratch.active.push(k);
@@ -132,9 +139,19 @@ pub(crate) fn defuzzify(
         }
         Defuzzifier::MeanOfMaximum => {
             if exact {
-                mean_of_maximum(|f| for_each_exact_piece(set, scratch, f))?
+                mean_of_maximum(EXACT_TOL, |f| for_each_exact_piece(set, scratch, f))?
             } else {
-                mean_of_maximum(|f| for_each_sampled_piece(set, resolution, f))?
+                mean_of_maximum(0.0, |f| for_each_sampled_piece(set, resolution, f))?
+            }
+        }
+        Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+            let largest = method == Defuzzifier::LargestOfMaximum;
+            if exact {
+                extreme_of_maximum(largest, EXACT_TOL, |f| {
+                    for_each_exact_piece(set, scratch, f)
+                })?
+            } else {
+                extreme_of_maximum(largest, 0.0, |f| for_each_sampled_piece(set, resolution, f))?
             }
         }
     };
@@ -219,15 +236,18 @@ fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece))) -> Option<f64> {
     found.or((!last.is_nan()).then_some(last))
 }
 
-fn mean_of_maximum(mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
+/// Relative tolerance on the height for the exact path, where plateaus reached through
+/// different lines can differ in the last bits. The sampled path uses none: a smooth
+/// set with a flat top (a bell with a large slope) would otherwise have a wide "maximum".
+const EXACT_TOL: f64 = 1e-9;
+
+fn mean_of_maximum(tol: f64, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
     let mut height = 0.0f64;
     walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
     if height <= 0.0 {
         return None;
     }
-    // Plateaus reached through different lines can differ in the last bits.
-    let tol = 1e-9 * height;
-    let top = height - tol;
+    let top = height - tol * height;
     let (mut len, mut moment) = (0.0, 0.0);
     let (mut pts_sum, mut pts_n, mut last_pt) = (0.0, 0usize, f64::NAN);
     walk(&mut |p: Piece| {
@@ -251,6 +271,30 @@ fn mean_of_maximum(mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
     } else {
         ratio(pts_sum, pts_n as f64)
     }
+}
+
+/// The smallest (or, with `largest`, the largest) point where the set reaches its
+/// height, to the same relative tolerance as [`mean_of_maximum`].
+fn extreme_of_maximum(
+    largest: bool,
+    tol: f64,
+    mut walk: impl FnMut(&mut dyn FnMut(Piece)),
+) -> Option<f64> {
+    let mut height = 0.0f64;
+    walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
+    if height <= 0.0 {
+        return None;
+    }
+    let top = height - tol * height;
+    let mut found: Option<f64> = None;
+    walk(&mut |p: Piece| {
+        for (x, v) in [(p.x0, p.v0), (p.x1, p.v1)] {
+            if v >= top && (largest || found.is_none()) {
+                found = Some(x);
+            }
+        }
+    });
+    found
 }
 
 /// Calls `f` with the linear pieces of the aggregated set, left to right. Gaps where the
@@ -305,7 +349,9 @@ fn for_each_exact_piece(set: &AggregatedSet, scratch: &mut Scratch, mut f: impl 
         }
         match set.aggregation {
             Aggregation::Max => upper_envelope(a, b, m, lines, &mut f),
-            Aggregation::BoundedSum => bounded_sum(a, b, m, lines, &mut f),
+            Aggregation::BoundedSum => bounded_sum(a, b, m, lines, true, &mut f),
+            // Unreachable for ProbOr (not piecewise linear, sampled instead).
+            Aggregation::Sum | Aggregation::ProbOr => bounded_sum(a, b, m, lines, false, &mut f),
         }
     }
 }
@@ -356,12 +402,14 @@ fn upper_envelope(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnM
     }
 }
 
-/// Pieces of `min(1, Σ_i (v_i + s_i (x - m)))` on `[a, b]`.
-fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnMut(Piece)) {
+/// Pieces of `min(1, Σ_i (v_i + s_i (x - m)))` on `[a, b]`, or of the plain sum when
+/// `cap` is false.
+fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], cap: bool, f: &mut impl FnMut(Piece)) {
     let (v, s) = lines
         .iter()
         .fold((0.0, 0.0), |(v, s), &(vi, si)| (v + vi, s + si));
-    let val = |x: f64| (v + s * (x - m)).clamp(0.0, 1.0);
+    let top = if cap { 1.0 } else { f64::INFINITY };
+    let val = |x: f64| (v + s * (x - m)).clamp(0.0, top);
     let mut emit = |x0: f64, x1: f64| {
         f(Piece {
             x0,
@@ -370,7 +418,7 @@ fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnMut(
             v1: val(x1),
         })
     };
-    if s != 0.0 {
+    if cap && s != 0.0 {
         let xc = m + (1.0 - v) / s;
         if xc > a && xc < b {
             emit(a, xc);
@@ -399,23 +447,9 @@ fn for_each_sampled_piece(set: &AggregatedSet, resolution: usize, mut f: impl Fn
 }
 
 fn simpson_centroid(set: &AggregatedSet, resolution: usize) -> Option<f64> {
-    let (n, h) = grid(set.universe, resolution);
+    let (n, _) = grid(set.universe, resolution);
     let [lo, hi] = set.universe;
-    let (mut area, mut moment) = (0.0, 0.0);
-    for k in 0..n {
-        let x = if k == n - 1 { hi } else { lo + k as f64 * h };
-        let w = if k == 0 || k == n - 1 {
-            1.0
-        } else if k % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        let v = w * set.membership(x);
-        area += v;
-        moment += v * x;
-    }
-    // The common factor h / 3 cancels.
+    let (area, moment) = area_and_moment(lo, hi, n, &|y| set.membership(y));
     ratio(moment, area)
 }
 

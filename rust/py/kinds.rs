@@ -21,7 +21,23 @@ pub const KINDS: [(&str, &[&str]); 7] = [
     ),
     ("interpolation", &["linear", "pchip"]),
     ("integrator", &["rk4", "multirate"]),
-    ("term", &["triangle", "trapezoid", "gaussian"]),
+    (
+        "term",
+        &[
+            "triangle",
+            "trapezoid",
+            "gaussian",
+            "gauss2mf",
+            "gbellmf",
+            "sigmf",
+            "dsigmf",
+            "psigmf",
+            "smf",
+            "zmf",
+            "pimf",
+            "constant",
+        ],
+    ),
 ];
 
 /// Adds `KINDS` (a dict of lists) to the module `m`.

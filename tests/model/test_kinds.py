@@ -64,7 +64,19 @@ def test_file_tables_and_term_kinds_cover_the_cores():
     assert tuple(CHANNEL_FIELDS) == tuple(_core.KINDS["input_channel"])
     assert tuple(INTEGRATOR_FIELDS) == tuple(_core.KINDS["integrator"])
     assert tuple(_PARAMS) == tuple(_core.KINDS["term"])
+    valid = {
+        "gaussian": [0.5, 0.2],
+        "gauss2mf": [0.1, 0.3, 0.1, 0.7],
+        "gbellmf": [0.2, 2.0, 0.5],
+        "sigmf": [10.0, 0.5],
+        "dsigmf": [10.0, 0.3, 10.0, 0.7],
+        "psigmf": [10.0, 0.3, -10.0, 0.7],
+        "smf": [0.2, 0.8],
+        "zmf": [0.2, 0.8],
+        "pimf": [0.0, 0.3, 0.7, 1.0],
+        "constant": [0.5],
+    }
     for kind, n in _PARAMS.items():
-        params = [0.0, 0.5, 1.0, 1.0][:n] if kind != "gaussian" else [0.5, 0.2]
+        params = valid.get(kind, [0.0, 0.5, 1.0, 1.0][:n])
         var = f.FuzzyVariable("e", (0.0, 1.0), (f.Term("A", kind, params),))
         _core.FuzzySystem([var.to_core()], var.to_core(), [([0], 0, 1.0)])

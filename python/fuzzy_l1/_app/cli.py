@@ -9,6 +9,8 @@ Examples::
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
+    fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
+    fuzzy-l1 simulate --case 1 --fis flc.fis       # a MATLAB/Octave Mamdani FLC
 
 Your own plant (scenario files, docs/SCENARIO_FILES.md):
 
@@ -26,15 +28,21 @@ import dataclasses
 import json
 import platform
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
+from .._files import check_output_dir, check_output_file
+from .._io.experiment_file import check_experiment_path
+from .._model.fuzzy_gain import FuzzyGain
 from .._native import _core
-from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
+from .._presets import paper_scenario
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from ..errors import FuzzyL1Error
+from .._tune.result import check_result_path
+from ..errors import ConfigError, FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .reproduce import reproduce
 
@@ -64,8 +72,16 @@ def _add_case(p: argparse.ArgumentParser, integrator: str = "multirate") -> None
     p.set_defaults(default_integrator=integrator)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line, like every other error of the command
+    (the sub-command parsers are of this class too)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"fuzzy-l1: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="fuzzy-l1",
         description="Simulate and tune fuzzy-gain L1 adaptive controllers.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -106,6 +122,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
 
+    _add_interop(sub, sim)
+
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
     ini.add_argument("--force", action="store_true", help="overwrite existing files")
@@ -130,6 +148,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
+    """``simulate --fis`` and the ``export`` sub-command (docs/INTEROP.md)."""
+    sim.add_argument(
+        "--fis",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="schedule with the Mamdani system of a MATLAB/Octave .fis file (instead of --gain)",
+    )
+    exp = sub.add_parser("export", help="write a tuned FLC as a .fis or .fll file")
+    exp.add_argument("--gain", required=True, help="'fuzzy' or a result.json from optimize")
+    exp.add_argument("--format", choices=("fis", "fll"), required=True)
+    exp.add_argument("-o", "--out", type=Path, required=True, metavar="FILE")
+    exp.add_argument("--force", action="store_true", help="overwrite an existing file")
+
+
+def _cmd_export(args) -> int:
+    """Writes the fuzzy schedule named by ``--gain`` as .fis or .fll."""
+    gain = gain_of(args.gain)
+    if gain is None:
+        raise ConfigError("--gain: the fixed gain has no fuzzy system to export", field="gain")
+    getattr(gain, f"to_{args.format}")(args.out, overwrite=args.force)
+    print(f"wrote {args.out}")
+    return 0
+
+
 def _scenario(args):
     if args.scenario is not None:
         return experiment_of(args).scenario
@@ -140,15 +184,6 @@ def _scenario(args):
     if args.dt is not None:
         changes["dt"] = args.dt
     return dataclasses.replace(sc, **changes) if changes else sc
-
-
-def _gain(spec: str):
-    if spec == "fixed":
-        return None
-    if spec == "fuzzy":
-        return np.asarray(PAPER_REFERENCE_PARAMS)
-    data = json.loads(Path(spec).read_text())
-    return np.asarray(data["x"], dtype=float)
 
 
 def _fmt(v) -> str:
@@ -172,11 +207,15 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
+    if args.plot:
+        check_output_file(args.plot, _usage("--plot"))
     sc = _scenario(args)
-    if args.scenario is not None:
+    if args.fis is not None:
+        res = simulate(sc, FuzzyGain.from_fis(args.fis))
+    elif args.scenario is not None:
         res = simulate(sc, gain_of(args.gain, experiment_of(args)))
     else:
-        res = simulate(sc, _gain(args.gain))
+        res = simulate(sc, gain_of(args.gain))
     report = {
         "scenario": sc.name,
         "gain": res.label,
@@ -197,13 +236,37 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _usage(option: str) -> Callable[[str], OutputError]:
+    """The error factory for a command-line option (an :class:`OutputError` naming it)."""
+
+    def error(message: str) -> OutputError:
+        return OutputError(f"{option}: {message}", option.lstrip("-"))
+
+    return error
+
+
+def _check_out(args: argparse.Namespace) -> tuple[Path, Path, Path]:
+    """``--out`` checked before any work: a folder (or creatable), whose result.json and
+    tuned.toml, if there, were written by fuzzy_l1. Returns the folder and the two paths."""
+    out = check_output_dir(args.out, _usage("--out"))
+    path, tuned = out / "result.json", out / "tuned.toml"
+    if out.is_dir():
+        check_result_path(path)
+        if args.scenario is not None:
+            check_experiment_path(tuned)
+    return out, path, tuned
+
+
 def _cmd_optimize(args) -> int:
+    out, path, tuned = _check_out(args)
     sc = _scenario(args)
     executor = None
     if args.scheduler:
         from dask.distributed import Client
 
         executor = Client(args.scheduler)
+    # Created before the run, so that a --checkpoint inside it can be written.
+    out.mkdir(parents=True, exist_ok=True)
     common = dict(
         workers=args.workers,
         executor=executor,
@@ -222,12 +285,9 @@ def _cmd_optimize(args) -> int:
             rng=0 if args.seed is None else args.seed,
             **common,
         )
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / "result.json"
     res["versions"] = _versions()
     res.to_json(path)
     if args.scenario is not None:
-        tuned = args.out / "tuned.toml"
         exp.with_params(res.x).to_toml(tuned)
         print(f"wrote {tuned} (the experiment with the tuned output MFs)")
     fixed = simulate(sc)
@@ -265,17 +325,37 @@ def _versions() -> dict:
     }
 
 
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split("\n")).strip()
+    return text or type(exc).__name__
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the process exit status."""
+    """Entry point; returns the process exit status.
+
+    Exit status: 0 done; 2 a usage error, i.e. the command line or an input it names is
+    wrong (argparse's own errors, and every :class:`~fuzzy_l1.errors.FuzzyL1Error`:
+    a bad option value, scenario file, checkpoint or output path); 1 a failure of the
+    run itself (an ``OSError`` such as a full disk, or ``MemoryError``); 130 Ctrl-C.
+    Errors are one line on stderr, ``fuzzy-l1: error: ...``, never a traceback.
+    """
     args = build_parser().parse_args(argv)
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["export"] = _cmd_export
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:
-        print(f"fuzzy-l1: error: {exc}", file=sys.stderr)
+        print(f"fuzzy-l1: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"fuzzy-l1: error:{where} {exc.strerror or _one_line(exc)}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("fuzzy-l1: error: out of memory", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("fuzzy-l1: interrupted", file=sys.stderr)
         return 130

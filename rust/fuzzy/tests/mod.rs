@@ -1,4 +1,7 @@
-//! Unit tests of the engine and the defuzzifiers, one file per module under test.
+//! Unit tests of the engine, the defuzzifiers, the shapes and the rule logic, one file per
+//! module under test.
 
 mod defuzzify;
 mod engine;
+mod logic;
+mod shapes;
