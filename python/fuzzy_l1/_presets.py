@@ -4,8 +4,9 @@
 The shipped files ``fuzzy_l1/data/paper_case{1,2,3}.toml`` are the package's one
 definition of the three cases: :func:`paper_scenario` reads them. They are exactly what
 ``Experiment.to_toml`` writes, and they design the same models as the core's own
-definition (``ModelSpec::paper``, exposed as ``_core.paper_model``); tests check both. The constants of the
-output family come from the core (:mod:`fuzzy_l1._model.paper`) and are re-exported here.
+definition (``ModelSpec::paper``, exposed as ``_core.paper_model``); tests check both.
+The constants of the output family come from the core (:mod:`fuzzy_l1._model.paper`) and
+are re-exported here.
 """
 
 from __future__ import annotations
@@ -35,15 +36,18 @@ __all__ = [
 ]
 
 
-def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Scenario:
+def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator=None) -> Scenario:
     """The paper's test case 1, 2 or 3 (docs/MODEL.md §1) with horizon ``t_end`` (s).
 
     Read from the scenario file shipped with the package,
     ``fuzzy_l1/data/paper_case{case}.toml`` (see :func:`paper_case_path`; ``fuzzy-l1 init``
     copies them out as starting points).
 
-    ``integrator``: ``"rk4"`` (the reference, fixed step ``dt``), ``"multirate"`` (the
-    fast scheme with its default settings), or an :class:`Integrator`.
+    ``integrator``: ``None`` (the file's: the multirate scheme, macro step 1e-3 s, for
+    cases 1 and 2; RK4 at 2e-6 s for case 3, whose fixed-gain divergence time only the
+    reference integrator reproduces, docs/MODEL.md §6.4), ``"multirate"`` (macro step
+    1e-3 s, 2e-4 s for case 3), ``"rk4"`` (the reference, fixed step ``dt``), or an
+    :class:`Integrator`.
 
     Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.
     Case 2: time-varying ``f`` with unmodeled dynamics ``(s − 1)/(s² + 3s + 2)``.
@@ -55,7 +59,9 @@ def paper_scenario(case: int = 1, *, t_end: float = 8.0, integrator="rk4") -> Sc
     if isinstance(case, bool) or case not in (1, 2, 3):
         raise OutOfRangeError(f"case: {case!r} is not one of 1, 2, 3", field="case")
     base = _paper_file_scenario(case)
-    if not isinstance(integrator, Integrator):
+    if integrator is None:
+        integrator = base.integrator
+    elif not isinstance(integrator, Integrator):
         integrator = _paper_integrator(case, integrator)
     return dataclasses.replace(base, t_end=t_end, integrator=integrator)
 

@@ -1,7 +1,7 @@
 //! `ModelSpec`: plain data describing one experiment, as a user writes it; nothing here is
 //! checked (that is [`super::validated::Model::new`]'s job).
 
-use super::integrator::IntegratorSpec;
+use super::integrator::{IntegratorSpec, MultirateSettings};
 use super::nonlinearity::{Drive, Nonlinearity};
 use super::plant::InputChannel;
 use super::reference::Reference;
@@ -86,7 +86,10 @@ pub struct ModelSpec {
 }
 
 impl ModelSpec {
-    /// The paper's test case 1, 2 or 3 (docs/MODEL.md §1), 8 s, RK4 at `dt` = 1e-5 (2e-6 for case 3).
+    /// The paper's test case 1, 2 or 3 (docs/MODEL.md §1), 8 s, as the shipped scenario
+    /// files give it: cases 1 and 2 on the multirate integrator (macro step 1e-3 s, RK4
+    /// step `dt` = 1e-5 s for its fallback), case 3 on RK4 at `dt` = 2e-6 s (its fixed-gain
+    /// divergence time is only reproduced by the reference integrator, docs/MODEL.md §6.4).
     pub fn paper(case: u32) -> Result<Self> {
         let re = match case {
             1 | 2 => -21.0,
@@ -141,7 +144,11 @@ impl ModelSpec {
             reference: Reference::paper(),
             t_end: 8.0,
             dt: if case == 3 { 2e-6 } else { 1e-5 },
-            integrator: IntegratorSpec::Rk4,
+            integrator: if case == 3 {
+                IntegratorSpec::Rk4
+            } else {
+                IntegratorSpec::Multirate(MultirateSettings::default())
+            },
             sample_dt: 0.01,
             gamma1: 1.0,
             gamma2: 1e-3,

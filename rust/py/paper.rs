@@ -22,9 +22,9 @@ fn paper_family_mfs(params: [f64; 9]) -> Vec<Vec<f64>> {
     paper_output_mfs(&params).map(|t| t.to_vec()).to_vec()
 }
 
-/// The core's own definition of paper case 1, 2 or 3 (`ModelSpec::paper`: 8 s, RK4),
-/// designed; the package defines the cases by its shipped files, and a test checks the
-/// two agree.
+/// The core's own definition of paper case 1, 2 or 3 (`ModelSpec::paper`: 8 s, the
+/// multirate integrator; RK4 for case 3), designed; the package defines the cases by its
+/// shipped files, and a test checks the two agree.
 #[pyfunction]
 fn paper_model(case: u32) -> PyResult<PyModel> {
     let spec = ModelSpec::paper(case).into_py_result()?;

@@ -18,11 +18,13 @@ fn cost(case: u32, t_end: f64, integrator: IntegratorSpec, dt: f64, g: &GainSche
 }
 
 /// Default settings with the start-up sub-step ratio scaled by `scale`: the start-up
-/// transient is where the scheme's error in `J` comes from.
+/// transient is where the scheme's error in `J` comes from. No fallback: these tests are
+/// about the multirate scheme itself.
 fn settings(scale: f64) -> IntegratorSpec {
     let d = MultirateSettings::default();
     IntegratorSpec::Multirate(MultirateSettings {
         startup_ratio: d.startup_ratio * scale,
+        fallback: false,
         ..d
     })
 }

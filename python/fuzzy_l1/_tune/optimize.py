@@ -207,7 +207,7 @@ def _set_problem(job: _Job, scenario: Any, objective: Any, bounds: Any) -> None:
             raise ShapeError("bounds are required with objective=", "bounds")
         job.scenario, job.objective, job.problem = None, objective, "objective"
     else:
-        job.scenario = paper_scenario(1, integrator="multirate") if scenario is None else scenario
+        job.scenario = paper_scenario(1) if scenario is None else scenario
         bounds = PAPER_BOUNDS if bounds is None else bounds
     job.box = check_bounds(bounds)
     job.seed = int(job.rng) if isinstance(job.rng, Integral) else None
@@ -392,6 +392,9 @@ def _result(job: _Job, run: _Run, status: int, settings: dict) -> OptimizeResult
         gain=gain,
         output_mfs=output_mfs,
         scenario=job.scenario,
+        # The scheme the costs came from (RK4 where the multirate scheme falls back).
+        integrator=getattr(getattr(job.scenario, "model", None), "integrator", None),
+        integrator_note=getattr(getattr(job.scenario, "model", None), "integrator_note", None),
         settings=settings,
         elapsed=run.elapsed,
     )
@@ -427,10 +430,10 @@ def optimize(
     ----------
     scenario
         The scenario whose :func:`~fuzzy_l1.cost_batch` cost is minimised.
-        ``None`` means ``paper_scenario(1, integrator="multirate")`` (paper case
-        1, 8 s, the fast multirate integrator, which matches RK4 at 1e-5 s to ~1e-8 in J;
-        pass ``paper_scenario(1)`` for the RK4 reference). Ignored when ``objective`` is
-        given.
+        ``None`` means ``paper_scenario(1)`` (paper case 1, 8 s, the fast multirate
+        integrator, which matches RK4 at 1e-5 s to ~1e-8 in J; pass
+        ``paper_scenario(1, integrator="rk4")`` for the RK4 reference). Ignored when
+        ``objective`` is given.
     n_particles, iters
         Population ``2 <= N <= MAX_PARTICLES`` (100 000; also ``N * D <= 10**7``) and
         number of generations ``1 <= iters <= MAX_ITERS`` (100 000; total, counting
