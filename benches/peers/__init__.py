@@ -1,6 +1,6 @@
 """Peer implementations of the paper's closed loop, for benches/compare.py.
 
-Each peer integrates the *same* loop as ``fuzzy_l1`` with ``integrator="rk4"`` (SPEC §1–§3,
+Each peer integrates the *same* loop as ``fuzzy_l1`` with ``integrator="rk4"`` (docs/MODEL.md §1–§3,
 §5–§6): classical fixed-step RK4 at ``dt = 1e-5`` s, the fuzzy gain recomputed every
 1 ms from the exact state and held in between, estimates clamped into their sets after
 every step, and ``J = Σ e² + 1e-3 u²`` on the 0.01 s sample grid. They share no code with

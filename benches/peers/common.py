@@ -1,6 +1,6 @@
 """What every peer shares: the paper's constants, the controller design, the output MFs.
 
-Written from SPEC §1–§5 (not read from ``fuzzy_l1``): ``km`` by matching the desired
+Written from docs/MODEL.md §1–§5 (not read from ``fuzzy_l1``): ``km`` by matching the desired
 characteristic polynomial, ``P`` from the Lyapunov equation (scipy), ``kg = −1/(c Am⁻¹ b)``.
 
 State layout of every peer (``nz`` = 0 in case 1, 2 in case 2)::
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 
-# SPEC §1–§3, §5, §6.
+# docs/MODEL.md §1–§3, §5, §6.
 OMEGA_A = 75.0  # input lag 75/(s + 75)
 GAMMA = 1e6
 EPS = 0.1
@@ -41,7 +41,7 @@ INPUT_TERMS = np.array(
         [0.5, 1.0, 1.0],
     ]
 )
-#: ``RULES[i_e, i_de]`` = output term index (Z=0 … VL=4), SPEC §3 Table 1.
+#: ``RULES[i_e, i_de]`` = output term index (Z=0 … VL=4), docs/MODEL.md §3 Table 1.
 _ORDER = (4, 3, 2, 1, 0)  # the printed order VL L S VS Z as indices
 _TABLE = (  # rows Δe, columns e, both printed order
     (4, 4, 4, 4, 3),
@@ -57,7 +57,7 @@ for _i in range(5):
 
 
 def output_mfs(params) -> np.ndarray:
-    """SPEC §4: output triangles (rows Z, VS, S, L, VL) from the 9 free parameters."""
+    """docs/MODEL.md §4: output triangles (rows Z, VS, S, L, VL) from the 9 free parameters."""
     vl_c, vl_l, l_l, l_c, l_h, s_l, s_c, vs_l, vs_c = (float(v) for v in params)
     return np.array(
         [
@@ -133,7 +133,7 @@ def paper_case(case: int) -> PaperCase:
 
 
 def proj(p: float, y: float, centre: float, half: float) -> float:
-    """Scalar Pomet–Praly projection for ``|p − centre| ≤ half`` (SPEC §2)."""
+    """Scalar Pomet–Praly projection for ``|p − centre| ≤ half`` (docs/MODEL.md §2)."""
     r2 = half * half / (1.0 + EPS)
     d = p - centre
     g = (d * d - r2) / (EPS * r2)

@@ -19,13 +19,18 @@ fn out_of_range(spec: &ModelSpec) -> String {
 
 #[test]
 fn tick_count_is_bounded_before_any_conversion() {
-    let mut s = ModelSpec::paper(1).unwrap();
+    // RK4 counts ticks of dt (the paper's case 1 runs the multirate scheme by default).
+    let rk4 = || ModelSpec {
+        integrator: IntegratorSpec::Rk4,
+        ..ModelSpec::paper(1).unwrap()
+    };
+    let mut s = rk4();
     s.dt = 1e-300;
     assert_eq!(out_of_range(&s), "dt");
-    let mut s = ModelSpec::paper(1).unwrap();
+    let mut s = rk4();
     s.t_end = 1e9;
     assert_eq!(out_of_range(&s), "dt");
-    let mut s = ModelSpec::paper(1).unwrap();
+    let mut s = rk4();
     s.sample_dt = 1e300;
     assert_eq!(out_of_range(&s), "sample_dt");
     let mut s = ModelSpec::paper(1).unwrap();
@@ -35,7 +40,7 @@ fn tick_count_is_bounded_before_any_conversion() {
     });
     assert_eq!(out_of_range(&s), "integrator.macro_step");
     // Just inside the limit is accepted (and not run here).
-    let mut s = ModelSpec::paper(1).unwrap();
+    let mut s = rk4();
     s.dt = 8.0 / MAX_TICKS as f64;
     s.sample_dt = 8.0 / 1024.0;
     s.schedule.gain_period = s.sample_dt;

@@ -4,10 +4,11 @@ through the public compiler: each compiles and evaluates, or raises a FuzzyL1Err
 from __future__ import annotations
 
 import pytest
-from conftest import OUTCOMES
 from harness import check
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
+from conftest import OUTCOMES
 
 ATOMS = ["x1", "x2", "x3", "z", "t", "u", "pi", "1", "0", "2.5", "1e308", "1e-320", ".5"]
 FUNCS = ["sin", "cos", "tan", "exp", "log", "sqrt", "abs", "tanh", "sign"]

@@ -5,10 +5,11 @@ succeeds or raises a FuzzyL1Error."""
 from __future__ import annotations
 
 import pytest
-from conftest import OUTCOMES
 from harness import check
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
+from conftest import OUTCOMES
 
 SPECIAL = [
     0.0,
