@@ -34,6 +34,18 @@ from ._presets import (
     paper_output_mfs,
     paper_scenario,
 )
+from ._robust.distributions import (
+    Choice,
+    Fixed,
+    LogUniform,
+    Normal,
+    TruncatedNormal,
+    Uniform,
+    Values,
+)
+from ._robust.monte_carlo import monte_carlo
+from ._robust.result import MonteCarloResult
+from ._robust.uncertainty import Uncertainty
 from ._simulation import SimResult, cost_batch, simulate
 from ._tune.optimize import optimize
 from ._tune.pso import ParticleSwarm
@@ -42,6 +54,7 @@ from .errors import (
     CheckpointError,
     ConfigError,
     DesignError,
+    DrawError,
     FuzzyL1Error,
     NonFiniteError,
     OutOfRangeError,
@@ -53,18 +66,24 @@ __all__ = [
     "__version__",
     "CheckpointError",
     "ConfigError",
+    "Choice",
     "DesignError",
+    "DrawError",
     "Experiment",
     "FuzzyGain",
     "FuzzyL1Error",
     "FuzzyRule",
     "FuzzySpec",
     "FuzzyVariable",
+    "Fixed",
     "GainScheduleSettings",
     "InputChannel",
     "Integrator",
     "L1Settings",
+    "LogUniform",
+    "MonteCarloResult",
     "NonFiniteError",
+    "Normal",
     "OptimizeResult",
     "OutOfRangeError",
     "PaperOutput",
@@ -80,9 +99,14 @@ __all__ = [
     "ShapeError",
     "SimResult",
     "Term",
+    "TruncatedNormal",
+    "Uncertainty",
+    "Uniform",
     "Unmodeled",
+    "Values",
     "cost_batch",
     "load_experiment",
+    "monte_carlo",
     "optimize",
     "paper_case_path",
     "paper_output_mfs",

@@ -17,6 +17,8 @@ __all__ = [
     "FuzzySystem",
     "simulate",
     "cost_batch",
+    "simulate_models",
+    "cost_matrix",
     "cost",
     "project",
     "expr_eval",
@@ -286,6 +288,32 @@ def cost_batch(
     model: Model, params: NDArray[np.float64], workers: int | None = None
 ) -> NDArray[np.float64]: ...
 def cost(model: Model, system: FuzzySystem | None = None) -> float: ...
+
+@type_check_only
+class ManyModelsOutput(TypedDict, total=False):
+    """What ``simulate_models`` returns: one entry per model (``t, y, u`` with ``stride``)."""
+
+    cost: Required[NDArray[np.float64]]
+    diverged: Required[NDArray[np.bool_]]
+    t_diverged: Required[NDArray[np.float64]]
+    metrics: Required[dict[str, NDArray[np.float64]]]
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]
+    u: NDArray[np.float64]
+
+def simulate_models(
+    models: list[Model],
+    system: FuzzySystem | None = None,
+    stride: int | None = None,
+    workers: int | None = None,
+) -> ManyModelsOutput:
+    """One run per model under one gain; arrays of one entry per model."""
+
+def cost_matrix(
+    models: list[Model], params: NDArray[np.float64], workers: int | None = None
+) -> NDArray[np.float64]:
+    """Costs of each row of ``params`` (P, 9) on each model: shape (P, M)."""
+
 def project(lower: float, upper: float, eps: float, p: float, y: float) -> float: ...
 def paper_output_mfs(params: NDArray[np.float64] | list[float]) -> list[list[float]]:
     """The five output triangles of the paper family; raises outside ``PAPER_BOUNDS``."""

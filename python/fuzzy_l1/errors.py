@@ -17,6 +17,7 @@ __all__ = [
     "DesignError",
     "CheckpointError",
     "ScenarioFileError",
+    "DrawError",
 ]
 
 
@@ -68,3 +69,8 @@ class ScenarioFileError(ConfigError):
     def __init__(self, message: str, field: str | None = None, path: str | None = None):
         super().__init__(message, field)
         self.path = path
+
+
+class DrawError(ConfigError):
+    """A draw of an uncertainty gives an invalid scenario; ``field`` is the uncertain path
+    responsible (the message shows the values drawn and the scenario's own error)."""

@@ -11,6 +11,7 @@ mod expr;
 mod fuzzy;
 mod kinds;
 mod paper;
+mod robust;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -317,6 +318,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER_BOUNDS", PAPER_BOUNDS.to_vec())?;
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
     paper::register(m)?;
+    robust::register(m)?;
     kinds::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

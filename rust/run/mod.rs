@@ -2,6 +2,7 @@
 //! ([`score`]) and the parallel evaluation of many parameter rows ([`batch`]).
 
 pub mod batch;
+pub mod batch_models;
 pub mod score;
 pub mod simulate;
 

@@ -7,6 +7,8 @@ Examples::
     fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
     fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 montecarlo --case 1 --gain fuzzy --n 1000   # over the plant's uncertainty
+    fuzzy-l1 optimize --robust --n-draws 16 --aggregate cvar:0.9
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
 
@@ -36,6 +38,7 @@ from .._simulation import simulate
 from .._tune.optimize import optimize
 from ..errors import FuzzyL1Error
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
+from .cli_robust import add_montecarlo, add_robust_options, cmd_montecarlo, uncertainty_of
 from .reproduce import reproduce
 
 __all__ = ["main", "build_parser"]
@@ -103,6 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+    add_robust_options(opt)
+    add_montecarlo(sub, _add_case)
 
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
@@ -209,6 +214,12 @@ def _cmd_optimize(args) -> int:
         resume=args.resume,
         progress=not args.no_progress,
     )
+    if args.robust:
+        common.update(
+            uncertainty=uncertainty_of(args.scenario),
+            n_draws=args.n_draws,
+            aggregate=args.aggregate,
+        )
     if args.scenario is not None:
         exp = experiment_of(args)
         res = exp.optimize(**pso_overrides(args), **common)
@@ -233,6 +244,13 @@ def _cmd_optimize(args) -> int:
     print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
     print(f"wrote {path}")
     return 0
+
+
+def _cmd_montecarlo(args) -> int:
+    sc = _scenario(args)
+    exp = experiment_of(args) if args.scenario is not None else None
+    gain = gain_of(args.gain, exp) if exp is not None else _gain(args.gain)
+    return cmd_montecarlo(args, sc, gain)
 
 
 def _cmd_reproduce(args) -> int:
@@ -269,6 +287,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["montecarlo"] = _cmd_montecarlo
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

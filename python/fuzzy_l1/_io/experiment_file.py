@@ -92,7 +92,7 @@ def _pso(t: Table) -> PsoSettings:
 def _from_doc(doc: dict, path: str, base: Path) -> Parts:
     try:
         top = Table(doc, "", path)
-        scenario = scenario_from_table(top, base, extra_sections=("fuzzy", "pso"))
+        scenario = scenario_from_table(top, base, extra_sections=("fuzzy", "pso", "uncertainty"))
         fuzzy = fuzzy_from_table(top.sub("fuzzy")) if top.has("fuzzy") else None
         pso = _pso(top.sub("pso")) if top.has("pso") else None
         return scenario, fuzzy, pso

@@ -36,6 +36,7 @@ from .checkpoint import check_fingerprint, load_checkpoint, save_checkpoint
 from .evaluate import Objective, evaluator
 from .pso import ParticleSwarm
 from .result import OptimizeResult
+from .robust import robust_cost
 
 __all__ = ["optimize"]
 
@@ -172,6 +173,19 @@ def _set_problem(job: _Job, scenario: Any, objective: Any, bounds: Any) -> None:
         bounds = PAPER_BOUNDS if bounds is None else bounds
     job.box = check_bounds(bounds)
     job.seed = int(job.rng) if isinstance(job.rng, Integral) else None
+
+
+def _set_robust(job: _Job, robust: dict[str, Any]) -> None:
+    """With ``scenarios=`` or ``uncertainty=``, the problem becomes the aggregate of the
+    paper cost over that fixed draw set (drawn once, from a child stream of the seed)."""
+    if robust["scenarios"] is None and robust["uncertainty"] is None:
+        if robust["n_draws"] is not None:
+            raise ConfigError("n_draws: only with uncertainty=", "n_draws")
+        return
+    if job.objective is not None:
+        raise ConfigError("scenarios=/uncertainty= cannot be combined with objective=", "objective")
+    job.objective = robust_cost(job.scenario, rng=job.rng, workers=job.workers, **robust)
+    job.problem = "robust"
 
 
 def _fingerprint(job: _Job) -> dict[str, Any]:
@@ -335,7 +349,7 @@ def _result(job: _Job, run: _Run, status: int, settings: dict) -> OptimizeResult
     assert swarm.best_x is not None and run.population is not None
     best_x = swarm.best_x.copy()
     gain = output_mfs = None
-    if job.problem == "paper":
+    if job.problem in ("paper", "robust"):
         gain = FuzzyGain.paper(best_x)
         output_mfs = np.asarray(paper_output_mfs(best_x), dtype=np.float64)
     return OptimizeResult(
@@ -381,6 +395,10 @@ def optimize(
     vmax_divisor: float = 10.0,
     objective: Objective | None = None,
     chunk_size: int | None = None,
+    scenarios: list[Any] | None = None,
+    uncertainty: Any = None,
+    n_draws: int | None = None,
+    aggregate: str = "mean",
 ) -> OptimizeResult:
     """Minimise a cost over a box with particle swarm optimisation.
 
@@ -434,6 +452,13 @@ def optimize(
     chunk_size
         Rows per evaluation call. Default: the whole population locally; with an
         executor ``ceil(N / (2 * workers_of_executor))``, or 25 if that is unknown.
+    scenarios, uncertainty, n_draws, aggregate
+        Robust tuning: the fitness of a particle is ``aggregate`` (``"mean"``, ``"max"``,
+        ``"cvar:α"`` = mean of the worst ``1 − α`` fraction) of its cost over the list
+        ``scenarios``, or over ``n_draws`` scenarios drawn once from ``uncertainty`` (an
+        :class:`~fuzzy_l1.Uncertainty`) around ``scenario``, from a child stream of
+        ``rng`` (so the swarm's own stream is unchanged). Evaluated particles × draws in
+        one parallel call; ``problem`` is then ``"robust"``.
 
     Returns
     -------
@@ -474,6 +499,8 @@ def optimize(
     _check_hooks(callback, executor, resume, checkpoint, rng)
     job.checkpoint = None if checkpoint is None else Path(checkpoint)
     _set_problem(job, scenario, objective, bounds)
+    robust = {"scenarios": scenarios, "uncertainty": uncertainty, "n_draws": n_draws}
+    _set_robust(job, {**robust, "aggregate": aggregate})
     fingerprint, settings = _fingerprint(job), _settings(job)
     run = _start(job, fingerprint)
     evaluate = evaluator(

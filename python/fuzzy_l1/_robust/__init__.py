@@ -1,0 +1,1 @@
+"""Robustness studies: uncertainty over scenarios, Monte Carlo evaluation, its result."""
