@@ -62,3 +62,10 @@ def test_compare_fixed_fuzzy_case3_shows_divergence(tmp_path):
 def test_control_surface_default_output(tmp_path):
     stdout = _run("control_surface.py", "--quick", cwd=tmp_path)
     assert "15 x 15 grid" in stdout and _is_png(tmp_path / "surface.png")
+
+
+def test_robustness_study(tmp_path):
+    stdout = _run("robustness_study.py", "--quick", "--out", str(tmp_path), cwd=tmp_path)
+    assert "PSO robust" in stdout and "fixed k = 20" in stdout
+    assert (tmp_path / "ROBUSTNESS_table.md").is_file()
+    assert _is_png(tmp_path / "figures" / "robustness_distributions.png")
