@@ -179,8 +179,12 @@ class Uncertainty:
     def _field(self, exc: FuzzyL1Error) -> str:
         """The path an error from the scenario's checks points at (else the first path)."""
         f = exc.field or ""
+
+        def below(a: str, b: str) -> bool:  # a is b or a part of it
+            return a == b or a.startswith(b + ".") or a.startswith(b + "[")
+
         for p in self.paths:
-            if f == p or f.startswith(p + ".") or p.startswith(f + "[") or f.startswith(p):
+            if f and (below(f, p) or below(p, f)):
                 return p
         return self.paths[0]
 
