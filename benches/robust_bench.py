@@ -3,8 +3,9 @@
     python benches/robust_bench.py [--n 1000] [--rounds 3] [--workers 2]
 
 Times ``cost_batch`` of ``n`` rows of the hand-picked output MFs (one model), and
-``monte_carlo`` of the same gain over ``n`` draws (ω_a log-uniform on [30, 200] rad/s,
-one model per draw, drawing and validating included) and the core's many-model call on
+``monte_carlo`` of the same gain over ``n`` draws (the reference amplitude uniform on
+[0.9, 1.1], so every run does the same work as a ``cost_batch`` row; one model per draw,
+drawing and validating included) and the core's many-model call on
 those draws alone. Best of ``rounds`` interleaved rounds. Prints a markdown section.
 """
 
@@ -38,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     sc = fl.paper_scenario(1, t_end=args.t_end, integrator="multirate")
     params = np.tile(np.asarray(fl.PAPER_REFERENCE_PARAMS), (args.n, 1))
-    unc = fl.Uncertainty({"plant.input_channel.omega_a": fl.LogUniform(30.0, 200.0)})
+    unc = fl.Uncertainty({"reference.amplitude": fl.Uniform(0.9, 1.1)})
     draws = unc.sample(sc, args.n, np.random.default_rng(0))
     gain = fl.FuzzyGain.paper(fl.PAPER_REFERENCE_PARAMS)
     models = [s.model for s in draws.scenarios]
@@ -59,13 +60,15 @@ def main(argv: list[str] | None = None) -> int:
             best(lambda: fl.monte_carlo(sc, gain, unc, n=args.n, rng=0, workers=w), 1),
         )
     base = rows["cost_batch (one model)"]
+    mc = fl.monte_carlo(sc, gain, unc, n=args.n, rng=0, workers=w)
+    diverged = int(np.count_nonzero(mc.diverged))
     load = os.getloadavg()
     print("## Monte Carlo throughput (benches/robust_bench.py)\n")
     print(
         f"Paper case 1, multirate, {args.t_end:g} s, hand-picked output MFs, {args.n} runs, "
         f"{w} workers, best of {args.rounds} interleaved rounds; load average "
         f"{load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f}. Drawing and validating the "
-        f"{args.n} scenarios alone: {t_sample:.2f} s.\n"
+        f"{args.n} scenarios alone: {t_sample:.2f} s; diverged draws: {diverged}.\n"
     )
     print("| call | wall (s) | runs/s | time ÷ cost_batch |")
     print("|---|---|---|---|")
