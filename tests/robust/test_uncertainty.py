@@ -130,3 +130,20 @@ def test_spec_form_as_in_scenario_files():
     assert exc.value.field == "reference.amplitude"
     u = fl.Uncertainty({"reference.amplitude": {"loguniform": [0.5, 2.0]}})
     assert fl.Uncertainty(u.to_dict()).distributions == u.distributions
+
+
+def test_from_toml_reads_the_uncertainty_table(tmp_path):
+    path = tmp_path / "u.toml"
+    path.write_text(
+        '[uncertainty]\n"reference.amplitude" = {uniform = [0.5, 1.5]}\n"l1.gamma" = [1e5, 1e6]\n',
+        encoding="utf-8",
+    )
+    u = fl.Uncertainty.from_toml(path)
+    assert u.distributions == {
+        "reference.amplitude": fl.Uniform(0.5, 1.5),
+        "l1.gamma": fl.Choice((1e5, 1e6)),
+    }
+    (tmp_path / "none.toml").write_text("t_end = 1.0\n", encoding="utf-8")
+    with pytest.raises(fl.ScenarioFileError) as exc:
+        fl.Uncertainty.from_toml(tmp_path / "none.toml")
+    assert exc.value.field == "uncertainty"

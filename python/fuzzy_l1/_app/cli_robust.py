@@ -40,15 +40,11 @@ def uncertainty_of(path: Path | None) -> Uncertainty:
     if path is None:
         return default_uncertainty()
     try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+        with open(path, "rb") as f:
+            has_table = "uncertainty" in tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise ScenarioFileError(f"{path}: {exc}", path=str(path)) from None
-    table = doc.get("uncertainty")
-    if table is None:
-        return default_uncertainty()
-    if not isinstance(table, dict):
-        raise ScenarioFileError(f"{path}: [uncertainty] must be a table", "uncertainty", str(path))
-    return Uncertainty(table)
+    return Uncertainty.from_toml(path) if has_table else default_uncertainty()
 
 
 def add_robust_options(p: argparse.ArgumentParser) -> None:

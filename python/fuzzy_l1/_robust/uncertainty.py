@@ -11,7 +11,9 @@ or one entry of it, ``plant.nonlinearity_weights[1]``, ``plant.unmodeled.num``,
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
+import tomllib
 import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -20,7 +22,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .._model.scenario import Scenario
-from ..errors import ConfigError, DrawError, FuzzyL1Error, OutOfRangeError
+from ..errors import ConfigError, DrawError, FuzzyL1Error, OutOfRangeError, ScenarioFileError
 from .distributions import Distribution, distribution_from_spec
 
 __all__ = ["Draws", "Uncertainty", "WHOLE_SCENARIO"]
@@ -142,6 +144,22 @@ class Uncertainty:
 
     def __repr__(self) -> str:
         return f"Uncertainty({self.distributions!r})"
+
+    @classmethod
+    def from_toml(cls, path: str | os.PathLike[str]) -> Uncertainty:
+        """The ``[uncertainty]`` table of a scenario file (docs/SCENARIO_FILES.md); a file
+        without one, or one that cannot be read, raises
+        :class:`~fuzzy_l1.errors.ScenarioFileError` naming the file."""
+        p = str(path)
+        try:
+            with open(path, "rb") as f:
+                doc = tomllib.load(f)
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise ScenarioFileError(f"{p}: {exc}", path=p) from None
+        table = doc.get("uncertainty")
+        if not isinstance(table, dict):
+            raise ScenarioFileError(f"{p}: no [uncertainty] table", "uncertainty", p)
+        return cls(table)
 
     def to_dict(self) -> dict[str, Any]:
         """``{path: spec}`` (JSON-friendly where the values are)."""
