@@ -20,6 +20,7 @@ __all__ = [
     "FuzzyFileError",
     "OutputError",
     "InputFileError",
+    "DrawError",
 ]
 
 
@@ -106,3 +107,8 @@ class FuzzyFileError(ScenarioFileError):
         where = f"{path}:{line}: " if line is not None else f"{path}: "
         super().__init__(where + message, field, path)
         self.line = line
+
+
+class DrawError(ConfigError):
+    """A draw of an uncertainty gives an invalid scenario; ``field`` is the uncertain path
+    responsible (the message shows the values drawn and the scenario's own error)."""
