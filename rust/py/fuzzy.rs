@@ -10,6 +10,8 @@ use crate::fuzzy::{
 };
 use crate::fuzzy::{Aggregation, AndOp, Connective, Defuzzifier, Implication, OrOp, RuleLogic};
 
+use crate::model::schedule::GainSchedule;
+
 use super::errors::IntoPyResult;
 
 /// A validated fuzzy inference system (immutable; evaluation is thread-safe).
@@ -225,5 +227,13 @@ impl PyFuzzySystem {
                 .collect::<Vec<f64>>()
         });
         Ok(PyArray1::from_vec(py, out))
+    }
+}
+
+/// The gain schedule of an optional fuzzy system: the fixed gain without one.
+pub(super) fn schedule_of(system: Option<PyRef<'_, PyFuzzySystem>>) -> GainSchedule {
+    match system {
+        None => GainSchedule::Fixed,
+        Some(s) => GainSchedule::Fuzzy(Box::new(s.inner.clone())),
     }
 }

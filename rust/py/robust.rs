@@ -15,8 +15,9 @@ use crate::run::score::Metrics;
 use crate::run::simulate::SimOutcome;
 
 use super::errors::{to_pyerr, IntoPyResult};
-use super::fuzzy::PyFuzzySystem;
-use super::{run_interruptible, schedule_of, PyModel};
+use super::fuzzy::{schedule_of, PyFuzzySystem};
+use super::interrupt::run_interruptible;
+use super::model::PyModel;
 
 /// The float metrics of one run, by the names `simulate` uses.
 fn float_metrics(m: &Metrics) -> [(&'static str, f64); 10] {
