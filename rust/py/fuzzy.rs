@@ -10,6 +10,8 @@ use crate::fuzzy::{
 };
 use crate::fuzzy::{Aggregation, AndOp, Connective, Defuzzifier, Implication, OrOp, RuleLogic};
 
+use crate::model::schedule::GainSchedule;
+
 use super::errors::IntoPyResult;
 
 /// A validated fuzzy inference system (immutable; evaluation is thread-safe).
@@ -95,7 +97,18 @@ fn fuzzify_inputs(values: &[f64], n: usize) -> Result<()> {
             format!("{}", values.len()),
         ));
     }
-    Ok(())
+    no_nan("inputs", values)
+}
+
+/// A NaN input matches no term, so the answer would read "no rule fired": refused, as
+/// nothing can be meant by it. (±inf is meaningful: it saturates to the universe's end.)
+fn no_nan(field: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| v.is_nan()) {
+        None => Ok(()),
+        Some(i) => Err(CoreError::NonFinite {
+            field: format!("{field}[{i}]"),
+        }),
+    }
 }
 
 #[pymethods]
@@ -205,6 +218,7 @@ impl PyFuzzySystem {
             )));
         }
         let rows: Vec<f64> = arr.iter().copied().collect();
+        no_nan("points", &rows).into_py_result()?;
         let sys = &self.inner;
         let out = py.detach(|| {
             let mut ws = sys.workspace();
@@ -213,5 +227,13 @@ impl PyFuzzySystem {
                 .collect::<Vec<f64>>()
         });
         Ok(PyArray1::from_vec(py, out))
+    }
+}
+
+/// The gain schedule of an optional fuzzy system: the fixed gain without one.
+pub(super) fn schedule_of(system: Option<PyRef<'_, PyFuzzySystem>>) -> GainSchedule {
+    match system {
+        None => GainSchedule::Fixed,
+        Some(s) => GainSchedule::Fuzzy(Box::new(s.inner.clone())),
     }
 }

@@ -2,8 +2,11 @@
 //! ([`score`]) and the parallel evaluation of many parameter rows ([`batch`]).
 
 pub mod batch;
+pub mod batch_models;
 pub mod score;
 pub mod simulate;
 
+#[cfg(test)]
+mod limits_tests;
 #[cfg(test)]
 mod tests;

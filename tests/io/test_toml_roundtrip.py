@@ -32,7 +32,7 @@ def paper_experiment_from_code(case: int) -> f.Experiment:
         plant=plant,
         t_end=8.0,
         dt=2e-6 if case == 3 else 1e-5,
-        integrator=f.Integrator(kind="rk4"),
+        integrator=f.Integrator(kind="rk4") if case == 3 else f.Integrator(),
     )
     return f.Experiment(sc, f.FuzzySpec.paper(), f.PsoSettings())
 

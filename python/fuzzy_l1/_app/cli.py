@@ -7,6 +7,8 @@ Examples::
     fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
     fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 montecarlo --case 1 --gain fuzzy --n 1000   # over the plant's uncertainty
+    fuzzy-l1 optimize --robust --n-draws 16 --aggregate cvar:0.9
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
     fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
@@ -44,12 +46,13 @@ from .._tune.optimize import optimize
 from .._tune.result import check_result_path
 from ..errors import ConfigError, FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
+from .cli_robust import add_montecarlo, add_robust_options, cmd_montecarlo, uncertainty_of
 from .reproduce import reproduce
 
 __all__ = ["main", "build_parser"]
 
 
-def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
+def _add_case(p: argparse.ArgumentParser, integrator: str = "multirate") -> None:
     p.add_argument(
         "scenario",
         nargs="?",
@@ -59,13 +62,15 @@ def _add_case(p: argparse.ArgumentParser, integrator: str = "rk4") -> None:
     )
     p.add_argument("--case", type=int, default=1, choices=(1, 2, 3), help="paper test case")
     p.add_argument("--t-end", type=float, default=None, help="horizon in s (default 8)")
-    p.add_argument("--dt", type=float, default=None, help="RK4 integration step in s")
+    p.add_argument(
+        "--dt", type=float, default=None, help="RK4 integration step in s (also the fallback's)"
+    )
     p.add_argument(
         "--integrator",
         choices=("rk4", "multirate"),
         default=None,
-        help=f"rk4 (reference, fixed step dt) or multirate (fast); default {integrator}, "
-        "or the file's",
+        help=f"rk4 (reference, fixed step dt) or multirate (fast, RK4 at dt on shapes it is "
+        f"not checked on); default {integrator}, or the file's",
     )
     p.set_defaults(default_integrator=integrator)
 
@@ -109,7 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     opt = sub.add_parser("optimize", help="tune the output MFs with PSO (paper defaults)")
-    _add_case(opt, integrator="multirate")
+    _add_case(opt)
     opt.add_argument("--particles", type=int, default=None, help="default 150 or the file's")
     opt.add_argument("--iters", type=int, default=None, help="default 100 or the file's")
     opt.add_argument("--seed", type=int, default=None, help="default 0 or the file's")
@@ -119,6 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+    add_robust_options(opt)
+    add_montecarlo(sub, _add_case)
 
     _add_interop(sub, sim)
 
@@ -272,6 +279,12 @@ def _cmd_optimize(args) -> int:
         resume=args.resume,
         progress=not args.no_progress,
     )
+    if args.robust:
+        common.update(
+            uncertainty=uncertainty_of(args.scenario),
+            n_draws=args.n_draws,
+            aggregate=args.aggregate,
+        )
     if args.scenario is not None:
         exp = experiment_of(args)
         res = exp.optimize(**pso_overrides(args), **common)
@@ -293,6 +306,13 @@ def _cmd_optimize(args) -> int:
     print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
     print(f"wrote {path}")
     return 0
+
+
+def _cmd_montecarlo(args) -> int:
+    sc = _scenario(args)
+    exp = experiment_of(args) if args.scenario is not None else None
+    gain = gain_of(args.gain, exp) if exp is not None else _gain(args.gain)
+    return cmd_montecarlo(args, sc, gain)
 
 
 def _cmd_reproduce(args) -> int:
@@ -342,6 +362,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
     handlers["export"] = _cmd_export
+    handlers["montecarlo"] = _cmd_montecarlo
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -42,6 +42,7 @@ from .checkpoint import (
 from .evaluate import Objective, evaluator
 from .pso import ParticleSwarm, check_swarm_size
 from .result import OptimizeResult
+from .robust import robust_cost
 
 __all__ = ["optimize"]
 
@@ -212,10 +213,23 @@ def _set_problem(job: _Job, scenario: Any, objective: Any, bounds: Any) -> None:
             raise ShapeError("bounds are required with objective=", "bounds")
         job.scenario, job.objective, job.problem = None, objective, "objective"
     else:
-        job.scenario = paper_scenario(1, integrator="multirate") if scenario is None else scenario
+        job.scenario = paper_scenario(1) if scenario is None else scenario
         bounds = PAPER_BOUNDS if bounds is None else bounds
     job.box = check_bounds(bounds)
     job.seed = int(job.rng) if isinstance(job.rng, Integral) else None
+
+
+def _set_robust(job: _Job, robust: dict[str, Any]) -> None:
+    """With ``scenarios=`` or ``uncertainty=``, the problem becomes the aggregate of the
+    paper cost over that fixed draw set (drawn once, from a child stream of the seed)."""
+    if robust["scenarios"] is None and robust["uncertainty"] is None:
+        if robust["n_draws"] is not None:
+            raise ConfigError("n_draws: only with uncertainty=", "n_draws")
+        return
+    if job.objective is not None:
+        raise ConfigError("scenarios=/uncertainty= cannot be combined with objective=", "objective")
+    job.objective = robust_cost(job.scenario, rng=job.rng, workers=job.workers, **robust)
+    job.problem = "robust"
 
 
 def _fingerprint(job: _Job) -> dict[str, Any]:
@@ -391,7 +405,7 @@ def _result(job: _Job, run: _Run, status: int, settings: dict[str, Any]) -> Opti
     assert swarm.best_x is not None and run.population is not None
     best_x = swarm.best_x.copy()
     gain = output_mfs = None
-    if job.problem == "paper":
+    if job.problem in ("paper", "robust"):
         gain = FuzzyGain.paper(best_x)
         output_mfs = np.asarray(paper_output_mfs(best_x), dtype=np.float64)
     return OptimizeResult(
@@ -409,6 +423,9 @@ def _result(job: _Job, run: _Run, status: int, settings: dict[str, Any]) -> Opti
         gain=gain,
         output_mfs=output_mfs,
         scenario=job.scenario,
+        # The scheme the costs came from (RK4 where the multirate scheme falls back).
+        integrator=getattr(getattr(job.scenario, "model", None), "integrator", None),
+        integrator_note=getattr(getattr(job.scenario, "model", None), "integrator_note", None),
         settings=settings,
         elapsed=run.elapsed,
     )
@@ -437,6 +454,10 @@ def optimize(
     vmax_divisor: float = 10.0,
     objective: Objective | None = None,
     chunk_size: int | None = None,
+    scenarios: list[Any] | None = None,
+    uncertainty: Any = None,
+    n_draws: int | None = None,
+    aggregate: str = "mean",
 ) -> OptimizeResult:
     """Minimise a cost over a box with particle swarm optimisation.
 
@@ -444,10 +465,10 @@ def optimize(
     ----------
     scenario
         The scenario whose :func:`~fuzzy_l1.cost_batch` cost is minimised.
-        ``None`` means ``paper_scenario(1, integrator="multirate")`` (paper case
-        1, 8 s, the fast multirate integrator, which matches RK4 at 1e-5 s to ~1e-8 in J;
-        pass ``paper_scenario(1)`` for the RK4 reference). Ignored when ``objective`` is
-        given.
+        ``None`` means ``paper_scenario(1)`` (paper case 1, 8 s, the fast multirate
+        integrator, which matches RK4 at 1e-5 s to ~1e-8 in J; pass
+        ``paper_scenario(1, integrator="rk4")`` for the RK4 reference). Ignored when
+        ``objective`` is given.
     n_particles, iters
         Population ``2 <= N <= MAX_PARTICLES`` (100 000; also ``N * D <= 10**7``) and
         number of generations ``1 <= iters <= MAX_ITERS`` (100 000; total, counting
@@ -494,6 +515,13 @@ def optimize(
     chunk_size
         Rows per evaluation call. Default: the whole population locally; with an
         executor ``ceil(N / (2 * workers_of_executor))``, or 25 if that is unknown.
+    scenarios, uncertainty, n_draws, aggregate
+        Robust tuning: the fitness of a particle is ``aggregate`` (``"mean"``, ``"max"``,
+        ``"cvar:α"`` = mean of the worst ``1 − α`` fraction) of its cost over the list
+        ``scenarios``, or over ``n_draws`` scenarios drawn once from ``uncertainty`` (an
+        :class:`~fuzzy_l1.Uncertainty`) around ``scenario``, from a child stream of
+        ``rng`` (so the swarm's own stream is unchanged). Evaluated particles × draws in
+        one parallel call; ``problem`` is then ``"robust"``.
 
     Returns
     -------
@@ -537,6 +565,8 @@ def optimize(
     job.checkpoint = None if checkpoint is None else check_checkpoint_path(checkpoint)
     _set_problem(job, scenario, objective, bounds)
     check_swarm_size(job.n_particles, int(job.box.shape[0]))
+    robust = {"scenarios": scenarios, "uncertainty": uncertainty, "n_draws": n_draws}
+    _set_robust(job, {**robust, "aggregate": aggregate})
     fingerprint, settings = _fingerprint(job), _settings(job)
     run = _start(job, fingerprint)
     evaluate = evaluator(
