@@ -26,6 +26,8 @@ nav:
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
+      - Robustness and Monte Carlo: ROBUSTNESS.md
+      - Reliability and limits: RELIABILITY.md
       - Reproduction of the paper: REPRODUCTION.md
       - Performance: PERFORMANCE.md
   - Gallery: gallery.md
