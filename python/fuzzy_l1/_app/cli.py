@@ -311,7 +311,7 @@ def _cmd_optimize(args) -> int:
 def _cmd_montecarlo(args) -> int:
     sc = _scenario(args)
     exp = experiment_of(args) if args.scenario is not None else None
-    gain = gain_of(args.gain, exp) if exp is not None else _gain(args.gain)
+    gain = gain_of(args.gain, exp)
     return cmd_montecarlo(args, sc, gain)
 
 
