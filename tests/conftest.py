@@ -13,6 +13,7 @@ importable by name through pytest's ``pythonpath`` setting in pyproject.toml.
 from __future__ import annotations
 
 import os
+import signal
 from pathlib import Path
 
 import pytest
@@ -22,6 +23,12 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # Figures render off-screen, also in the subprocesses the CLI and example tests start.
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+# A run started in the background by a non-interactive shell inherits SIGINT ignored, and
+# every child process would too; the Ctrl-C tests send it to children. Catching it here
+# (Python's own handler) makes exec reset it to the default in each child.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(scope="session")

@@ -87,8 +87,10 @@ def test_chain_at_the_limit_works():
     ],
 )
 def test_step_count_is_bounded(changes, field):
+    # RK4 counts steps of dt (case 1 runs the multirate scheme by default).
     with pytest.raises(errors.OutOfRangeError, match="2147483648") as e:
-        paper(**changes)
+        rk4 = fl.paper_scenario(1, t_end=0.2, integrator="rk4")
+        dataclasses.replace(rk4, **changes)
     assert e.value.field == field
 
 
