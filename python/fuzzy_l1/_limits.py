@@ -18,6 +18,7 @@ __all__ = [
     "MAX_SURFACE_N",
     "MAX_SWARM_SIZE",
     "MAX_TEXT_FILE_BYTES",
+    "MAX_WORKERS",
 ]
 
 #: Largest scenario / experiment file read (TOML), in bytes (16 MiB).
@@ -36,3 +37,6 @@ MAX_SWARM_SIZE = 10_000_000
 MAX_SURFACE_N = 2001
 #: Most points in one ``FuzzyGain.evaluate_many`` call.
 MAX_EVAL_POINTS = 10_000_000
+#: Most threads of one core call (the core's own bound, rust/run/batch.rs); checked here
+#: too so that an integer too large for the core's conversion is the same typed error.
+MAX_WORKERS = 1024

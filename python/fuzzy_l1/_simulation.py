@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import real_array
+from ._limits import MAX_WORKERS
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
 from ._native import _core
@@ -158,6 +159,10 @@ def _check_workers(workers) -> int | None:
         return None
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise OutOfRangeError(f"workers: {workers!r} must be an integer >= 1", field="workers")
+    if workers > MAX_WORKERS:  # before the core's conversion, which overflows past 2**64
+        raise OutOfRangeError(
+            f"workers: {workers} is out of range, allowed 1 to {MAX_WORKERS}", field="workers"
+        )
     return int(workers)
 
 

@@ -158,3 +158,11 @@ def test_sum_references_nest_boundedly() -> None:
         ref = f.Reference(kind="sum", terms=(ref,))
     with pytest.raises(OutOfRangeError, match="nested"):
         f.Reference(kind="sum", terms=(ref,))
+
+
+@pytest.mark.parametrize("workers", [1025, 2**63, 2**64, 10**30])
+def test_workers_beyond_the_core_limit_are_one_typed_error(workers):
+    sc = f.paper_scenario(1, t_end=0.05)
+    with pytest.raises(f.errors.OutOfRangeError, match="1 to 1024") as e:
+        f.cost_batch(sc, f.PAPER_REFERENCE_PARAMS[None, :], workers=workers)
+    assert e.value.field == "workers"

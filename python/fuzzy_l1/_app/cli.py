@@ -90,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=__doc__.split("Examples::", 1)[1],
     )
+    parser.add_argument("--version", action="version", version=f"fuzzy-l1 {_core.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     show = sub.add_parser("show", help="print the designed controller (km, Am, P, kg, poles)")

@@ -15,6 +15,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .._checks import check_int
+from .._limits import MAX_WORKERS
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.scenario import Scenario
 from .._native import _core
@@ -131,7 +132,7 @@ def _check_args(scenario: Any, uncertainty: Any, keep: str, executor: Any, worke
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ConfigError("executor must have a submit(fn, *args) method", "executor")
     if workers is not None:
-        check_int(workers, "workers", 1)
+        check_int(workers, "workers", 1, MAX_WORKERS)
 
 
 def monte_carlo(

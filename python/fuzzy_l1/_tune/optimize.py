@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, check_bounds, check_int, check_real, real_array
 from .._jsonable import to_jsonable
-from .._limits import MAX_ITERS, MAX_PARTICLES
+from .._limits import MAX_ITERS, MAX_PARTICLES, MAX_WORKERS
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import PAPER_BOUNDS, paper_output_mfs
 from .._presets import paper_scenario
@@ -138,8 +138,8 @@ def _identity(obj: Any) -> Any:
     return to_jsonable(obj)
 
 
-def _opt_int(value: Any, field: str, minimum: int) -> int | None:
-    return None if value is None else check_int(value, field, minimum)
+def _opt_int(value: Any, field: str, minimum: int, maximum: int | None = None) -> int | None:
+    return None if value is None else check_int(value, field, minimum, maximum)
 
 
 @dataclass
@@ -527,7 +527,7 @@ def optimize(
     job = _Job(
         n_particles=check_int(n_particles, "n_particles", 2, MAX_PARTICLES),
         iters=check_int(iters, "iters", 1, MAX_ITERS),
-        workers=_opt_int(workers, "workers", 1),
+        workers=_opt_int(workers, "workers", 1, MAX_WORKERS),
         chunk_size=_opt_int(chunk_size, "chunk_size", 1),
         max_stall=_opt_int(max_stall, "max_stall", 1),
         ftol=check_real(ftol, "ftol", low=0.0),
