@@ -10,14 +10,15 @@ from __future__ import annotations
 import argparse
 import dataclasses
 from pathlib import Path
+from typing import Any
 
 from .._checks import real_array
-from .._experiment import load_experiment
+from .._experiment import Experiment, load_experiment
 from .._files import atomic_write, check_output_dir, check_output_file, read_json
 from .._limits import MAX_DATA_FILE_BYTES
 from .._model.expressions import rate
 from .._model.fuzzy_gain import FuzzyGain
-from .._model.fuzzy_spec import FuzzySpec
+from .._model.fuzzy_spec import FuzzySpec, PaperOutput
 from .._model.scenario import Integrator
 from .._presets import paper_case_path
 from ..errors import ConfigError, FuzzyL1Error, InputFileError, OutputError
@@ -25,7 +26,7 @@ from ..errors import ConfigError, FuzzyL1Error, InputFileError, OutputError
 __all__ = ["experiment_of", "gain_of", "show_file", "cmd_init", "pso_overrides"]
 
 
-def experiment_of(args):
+def experiment_of(args: argparse.Namespace) -> Experiment:
     """The experiment of ``args.scenario`` with ``--t-end``, ``--dt``, ``--integrator``
     applied when given."""
     exp = load_experiment(args.scenario)
@@ -41,7 +42,7 @@ def experiment_of(args):
     return exp
 
 
-def gain_of(spec: str, exp=None):
+def gain_of(spec: str, exp: Experiment | None = None) -> FuzzyGain | None:
     """``--gain``: ``fixed`` → None; ``fuzzy`` → the file's ``[fuzzy]`` (else the paper's
     hand-picked controller); a ``result.json`` → its tuned parameters in the file's
     ``[fuzzy]`` system (else in the paper's)."""
@@ -73,7 +74,7 @@ def _result_path(spec: str) -> Path:
     return path
 
 
-def pso_overrides(args) -> dict:
+def pso_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """Command-line PSO settings that were given (they override the file's ``[pso]``)."""
     out = {}
     for arg, key in (("particles", "n_particles"), ("iters", "iters"), ("seed", "rng")):
@@ -83,7 +84,7 @@ def pso_overrides(args) -> dict:
     return out
 
 
-def show_file(exp) -> None:
+def show_file(exp: Experiment) -> None:
     """Prints what the file resolves to beyond the design: signals, schedule, PSO."""
     sc = exp.scenario
     p = sc.plant
@@ -94,7 +95,7 @@ def show_file(exp) -> None:
         )
     ref = sc.reference
     print(f"reference: {ref.kind}", end="")
-    if ref.kind == "expr":
+    if ref.kind == "expr" and ref.expr is not None:
         print(f", r = {ref.expr}, dr/dt = {ref.rate_expr or rate(ref.expr)}", end="")
     print()
     print(f"integrator: {sc.model.integrator}; samples: {sc.n_samples} every {sc.sample_dt} s")
@@ -105,14 +106,18 @@ def show_file(exp) -> None:
     else:
         f = exp.fuzzy
         kind = "the paper's controller" if f.is_paper else "a general Mamdani system"
-        out = f"output params {list(f.output.params)}" if f.tunable else "explicit output terms"
+        output = f.output
+        if isinstance(output, PaperOutput):  # the 9-parameter family the PSO tunes
+            out = f"output params {list(output.params)}"
+        else:
+            out = "explicit output terms"
         print(f"fuzzy: {kind}, {len(f.inputs)} inputs, {len(f._rules)} rules, {out}")
     if exp.pso is not None:
         s = exp.pso
         print(f"pso: {s.n_particles} particles x {s.iters} iterations, seed {s.seed}")
 
 
-def cmd_init(args) -> int:
+def cmd_init(args: argparse.Namespace) -> int:
     """Writes the paper's three case files into ``args.dir`` (refuses to overwrite
     unless ``--force``)."""
 
@@ -146,9 +151,10 @@ SUBCOMMAND_EXAMPLES = {
 }
 
 
-def add_examples(parser) -> None:
+def add_examples(parser: argparse.ArgumentParser) -> None:
     """Puts :data:`SUBCOMMAND_EXAMPLES` under the sub-commands' ``--help``."""
-    for action in parser._subparsers._group_actions:  # the sub-command table
+    table = parser._subparsers  # argparse keeps the sub-command table private
+    for action in table._group_actions if table is not None else ():
         for name, sub in getattr(action, "choices", {}).items():
             if name in SUBCOMMAND_EXAMPLES:
                 sub.epilog = SUBCOMMAND_EXAMPLES[name]

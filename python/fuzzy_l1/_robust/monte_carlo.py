@@ -91,7 +91,7 @@ def _run(
     progress: bool,
 ) -> dict[str, Any]:
     """All draws, in chunks: locally one after the other, or as tasks of ``executor``."""
-    from tqdm import tqdm  # type: ignore[import-untyped]
+    from tqdm import tqdm
 
     sc = draws.scenarios
     step = chunk_size or (len(sc) if executor is not None else LOCAL_CHUNK)
