@@ -18,6 +18,7 @@
 // Small fixed-size state vectors are updated index by index across several arrays.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod batch;
 pub mod closed_loop;
 pub mod design;

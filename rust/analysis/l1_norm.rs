@@ -1,0 +1,425 @@
+//! The L1 norm of a stable LTI system `(A, B, C, D)` with one input and `p` outputs,
+//! `‖G‖_L1 = maxᵢ (|Dᵢ| + ∫₀^∞ |Cᵢ e^{At} B| dt)`, as a rigorous bracket `[lower, upper]`.
+//!
+//! The time axis is cut into intervals on which the impulse response is propagated
+//! exactly (`z ← e^{Aτ} z`) and integrated exactly (`∫ h = C Ψ(τ) z`, Van Loan). On an
+//! interval `∫|h| ≥ |∫h|` always (the lower bound); it is equal when `h` keeps its sign,
+//! which is certified from the endpoint values and a bound `M₂` on `|h''|`:
+//! `|h''(a + s)| ≤ ‖Cᵢ‖_{P*} ‖A² z_a‖_P`, valid for all `s ≥ 0` because the energy norm
+//! `‖v‖_P = √(vᵀPv)` of `(A + αI)ᵀP + P(A + αI) = −I` never grows along `e^{As}`.
+//! If `h'` keeps its sign (`|h'(a)| > M₂τ`) the interval holds at most one zero. Where the
+//! sign is not certified the upper bound is `∫|linear interpolant| + M₂τ³/12`, and the
+//! interval is bisected until that gap fits its share of the tolerance: a sign change is
+//! thereby located to a sub-interval whose gap is below `rtol` times the interval's own
+//! lower bound. The tail after the last interval is bounded by
+//! Cauchy–Schwarz with the shifted observability Gramian `W`:
+//! `∫_T^∞ |h| ≤ √(z_Tᵀ W z_T / 2α)`.
+//!
+//! The bracket is exact in exact arithmetic; in floating point it carries the rounding of a
+//! few matrix products per interval (relative ~1e-14), far below the widths it reports.
+
+use std::collections::HashMap;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::gramian::{balance, Lyapunov};
+use super::vanloan;
+use crate::design;
+use crate::error::{CoreError, Result};
+
+/// Target relative width of the bracket (the achieved width is reported).
+pub const DEFAULT_RTOL: f64 = 2e-7;
+
+/// Limit on the number of intervals, a guard against pathological inputs.
+const MAX_INTERVALS: usize = 2_000_000;
+
+/// Deepest bisection of one interval.
+const MAX_DEPTH: u32 = 30;
+
+/// The bracket of an L1 norm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct L1Bracket {
+    /// Best estimate (the largest per-output mid-point).
+    pub value: f64,
+    /// `maxᵢ lowerᵢ ≤ ‖G‖_L1`.
+    pub lower: f64,
+    /// `‖G‖_L1 ≤ maxᵢ upperᵢ`.
+    pub upper: f64,
+    /// Per-output lower bounds (`p` entries).
+    pub output_lower: Vec<f64>,
+    /// Per-output upper bounds (`p` entries).
+    pub output_upper: Vec<f64>,
+    /// End of the integrated horizon in s (the tail beyond it is bounded).
+    pub horizon: f64,
+    /// Intervals integrated (after bisection).
+    pub intervals: usize,
+    /// Sign changes of the impulse responses located (final sub-intervals holding one).
+    pub sign_changes: usize,
+}
+
+impl L1Bracket {
+    /// `(upper − lower) / upper`, 0 for a zero norm.
+    pub fn relative_width(&self) -> f64 {
+        if self.upper > 0.0 {
+            (self.upper - self.lower) / self.upper
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Validates shapes and finiteness of `(A, B, C, D)`: `A` n×n, `B` n, `C` p×n, `D` p.
+pub fn check_system(a: &DMatrix<f64>, b: &DVector<f64>, c: &DMatrix<f64>, d: &[f64]) -> Result<()> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(CoreError::shape(
+            "A",
+            "a square matrix",
+            format!("{}x{}", n, a.ncols()),
+        ));
+    }
+    if b.len() != n {
+        return Err(CoreError::shape(
+            "B",
+            format!("{n} entries"),
+            format!("{}", b.len()),
+        ));
+    }
+    if c.ncols() != n || c.nrows() == 0 {
+        return Err(CoreError::shape(
+            "C",
+            format!("p x {n} with p >= 1"),
+            format!("{}x{}", c.nrows(), c.ncols()),
+        ));
+    }
+    if d.len() != c.nrows() {
+        return Err(CoreError::shape(
+            "D",
+            format!("{} entries", c.nrows()),
+            format!("{}", d.len()),
+        ));
+    }
+    for (field, v) in [
+        ("A", a.as_slice()),
+        ("B", b.as_slice()),
+        ("C", c.as_slice()),
+        ("D", d),
+    ] {
+        crate::error::check_all_finite(field, v)?;
+    }
+    Ok(())
+}
+
+/// The L1 norm bracket of `(A, B, C, D)` to the relative width `rtol` (try [`DEFAULT_RTOL`]).
+///
+/// Fails with `Design` (field `"A"`) unless `A` is Hurwitz: the norm of an unstable system
+/// is not finite (unless the unstable part is hidden, which is not decided here).
+pub fn l1_norm(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    c: &DMatrix<f64>,
+    d: &[f64],
+    rtol: f64,
+) -> Result<L1Bracket> {
+    check_system(a, b, c, d)?;
+    let p = c.nrows();
+    let feed: Vec<f64> = d.iter().map(|v| v.abs()).collect();
+    if a.nrows() == 0 {
+        return Ok(finish(vec![0.0; p], vec![0.0; p], &feed, 0.0, 0, 0));
+    }
+    let abscissa = design::eigenvalues(a)
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !(abscissa < 0.0) {
+        return Err(CoreError::design(
+            "A",
+            format!("the system is not stable (an eigenvalue has real part {abscissa:.6e} >= 0), so its L1 norm is infinite"),
+        ));
+    }
+    let mut w = Walker::new(a, b, c, -0.5 * abscissa, rtol)?;
+    w.run()?;
+    let (lo, up) = (w.lower.clone(), w.upper.clone());
+    Ok(finish(lo, up, &feed, w.t, w.intervals, w.sign_changes))
+}
+
+fn finish(
+    lo: Vec<f64>,
+    up: Vec<f64>,
+    feed: &[f64],
+    horizon: f64,
+    intervals: usize,
+    sign_changes: usize,
+) -> L1Bracket {
+    // A rounding allowance: each interval's products carry a few ulps.
+    let round = 1e-13 + 8.0 * f64::EPSILON * intervals as f64;
+    let lo: Vec<f64> = lo
+        .iter()
+        .zip(feed)
+        .map(|(l, f)| (l + f) * (1.0 - round))
+        .collect();
+    let up: Vec<f64> = up
+        .iter()
+        .zip(feed)
+        .map(|(u, f)| (u + f) * (1.0 + round))
+        .collect();
+    let lower = lo.iter().cloned().fold(0.0, f64::max);
+    let upper = up.iter().cloned().fold(0.0, f64::max);
+    let value = lo
+        .iter()
+        .zip(&up)
+        .map(|(l, u)| 0.5 * (l + u))
+        .fold(0.0, f64::max);
+    L1Bracket {
+        value: value.clamp(lower, upper),
+        lower,
+        upper,
+        output_lower: lo,
+        output_upper: up,
+        horizon,
+        intervals,
+        sign_changes,
+    }
+}
+
+/// Propagator and output integral of one step length `τ₀ 2ᵐ`.
+struct Level {
+    tau: f64,
+    phi: DMatrix<f64>,
+    c_psi: DMatrix<f64>,
+}
+
+/// The state of the interval walk (balanced coordinates).
+struct Walker {
+    a: DMatrix<f64>,
+    a2: DMatrix<f64>,
+    c: DMatrix<f64>,
+    ca: DMatrix<f64>,
+    p_mat: DMatrix<f64>,
+    /// `‖Cᵢ‖_{P*}` per output.
+    c_dual: Vec<f64>,
+    /// Tail Gramians per output.
+    grams: Vec<DMatrix<f64>>,
+    alpha: f64,
+    tau0: f64,
+    rtol: f64,
+    /// A lower bound of the norm known in advance (the DC gain), for absolute floors.
+    scale0: f64,
+    levels: HashMap<i32, Level>,
+    /// Absolute gap allowed per second of horizon (a share of the norm's tolerance).
+    floor: f64,
+    z: DVector<f64>,
+    t: f64,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    intervals: usize,
+    sign_changes: usize,
+}
+
+impl Walker {
+    fn new(
+        a: &DMatrix<f64>,
+        b: &DVector<f64>,
+        c: &DMatrix<f64>,
+        alpha: f64,
+        rtol: f64,
+    ) -> Result<Self> {
+        let n = a.nrows();
+        let p = c.nrows();
+        let dg = balance(a);
+        let a = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * dg[j] / dg[i]);
+        let b = DVector::from_fn(n, |i, _| b[i] / dg[i]);
+        let c = DMatrix::from_fn(p, n, |i, j| c[(i, j)] * dg[j]);
+        let lyap = Lyapunov::new(&a, alpha);
+        let p_mat = lyap.solve(&DMatrix::identity(n, n))?;
+        let p_inv = p_mat
+            .clone()
+            .cholesky()
+            .map(|ch| ch.inverse())
+            .ok_or_else(|| {
+                CoreError::design(
+                    "A",
+                    "the energy-norm matrix is not positive definite (ill-conditioned system)",
+                )
+            })?;
+        let mut c_dual = Vec::with_capacity(p);
+        let mut grams = Vec::with_capacity(p);
+        for i in 0..p {
+            let ci = c.row(i).transpose();
+            c_dual.push((ci.transpose() * &p_inv * &ci)[(0, 0)].max(0.0).sqrt());
+            grams.push(lyap.solve(&(&ci * ci.transpose()))?);
+        }
+        let rho = design::eigenvalues(&a)
+            .iter()
+            .map(|l| l.re.hypot(l.im))
+            .fold(0.0, f64::max);
+        let dc = a
+            .clone()
+            .lu()
+            .solve(&b)
+            .map(|x| (&c * x).amax())
+            .unwrap_or(0.0);
+        Ok(Walker {
+            a2: &a * &a,
+            ca: &c * &a,
+            a,
+            c,
+            p_mat,
+            c_dual,
+            grams,
+            alpha,
+            tau0: 1.0 / rho.max(alpha),
+            rtol,
+            scale0: dc,
+            levels: HashMap::new(),
+            floor: 0.0,
+            z: b,
+            t: 0.0,
+            lower: vec![0.0; p],
+            upper: vec![0.0; p],
+            intervals: 0,
+            sign_changes: 0,
+        })
+    }
+
+    fn level(&mut self, m: i32) -> Result<&Level> {
+        if !self.levels.contains_key(&m) {
+            let tau = self.tau0 * 2f64.powi(m);
+            let st = vanloan::step(&self.a, tau)?;
+            let c_psi = &self.c * &st.psi;
+            self.levels.insert(
+                m,
+                Level {
+                    tau,
+                    phi: st.phi,
+                    c_psi,
+                },
+            );
+        }
+        Ok(&self.levels[&m])
+    }
+
+    fn energy(&self, v: &DVector<f64>) -> f64 {
+        (v.transpose() * &self.p_mat * v)[(0, 0)].max(0.0).sqrt()
+    }
+
+    fn tails(&self) -> Vec<f64> {
+        self.grams
+            .iter()
+            .map(|w| {
+                ((self.z.transpose() * w * &self.z)[(0, 0)].max(0.0) / (2.0 * self.alpha)).sqrt()
+            })
+            .collect()
+    }
+
+    /// Walks the time axis until every tail is negligible against the norm.
+    fn run(&mut self) -> Result<()> {
+        let mut m = 0i32;
+        // Steps longer than a few decay times gain nothing and lose the bound's tightness.
+        let m_max = ((4.0 / self.alpha / self.tau0).log2().floor() as i32).max(0);
+        let mut calm = 0;
+        loop {
+            let tails = self.tails();
+            let scale = self.lower.iter().cloned().fold(self.scale0, f64::max);
+            let done = tails.iter().all(|&t| t <= 0.1 * self.rtol * scale);
+            if done || self.intervals >= MAX_INTERVALS {
+                for (u, t) in self.upper.iter_mut().zip(&tails) {
+                    *u += t;
+                }
+                return Ok(());
+            }
+            let z = self.z.clone();
+            self.floor = 1e-2 * self.rtol * scale * self.alpha;
+            let refined = self.interval(&z, m, 0, None)?;
+            let lv = self.level(m)?;
+            let (tau, next) = (lv.tau, &lv.phi * &z);
+            self.t += tau;
+            self.z = next;
+            if refined {
+                m -= 1;
+                calm = 0;
+            } else {
+                calm += 1;
+                if calm >= 2 && m < m_max {
+                    m += 1;
+                    calm = 0;
+                }
+            }
+        }
+    }
+}
+
+/// `∫₀^τ |ℓ|` of the linear interpolant `ℓ` from `ha` to `hb`.
+fn abs_linear(ha: f64, hb: f64, tau: f64) -> f64 {
+    if ha * hb >= 0.0 {
+        0.5 * tau * (ha.abs() + hb.abs())
+    } else {
+        0.5 * tau * (ha * ha + hb * hb) / (ha.abs() + hb.abs())
+    }
+}
+
+impl Walker {
+    /// Adds interval `[t, t + τ₀2ᵐ]` starting from `z` to the sums; returns whether it had
+    /// to be bisected. `budget` is the gap each output may leave on this interval (`None`
+    /// at the top level, where it is set from the interval's own lower bound).
+    fn interval(
+        &mut self,
+        z: &DVector<f64>,
+        m: i32,
+        depth: u32,
+        budget: Option<&[f64]>,
+    ) -> Result<bool> {
+        self.level(m)?;
+        let lv = &self.levels[&m];
+        let tau = lv.tau;
+        let zb = &lv.phi * z;
+        let integ = &lv.c_psi * z;
+        let ha = &self.c * z;
+        let hb = &self.c * &zb;
+        let da = &self.ca * z;
+        let a2n = self.energy(&(&self.a2 * z));
+        let p = self.c.nrows();
+        let mut own = vec![0.0; p];
+        let mut bounds = Vec::with_capacity(p);
+        let mut split = false;
+        for i in 0..p {
+            let m2 = self.c_dual[i] * a2n;
+            let total = integ[i].abs();
+            let same = ha[i] * hb[i] > 0.0;
+            // Sign-definite by the endpoint test, or monotone with no sign change.
+            let definite = (same && ha[i].abs().min(hb[i].abs()) > m2 * tau * tau / 8.0)
+                || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0);
+            let lin = abs_linear(ha[i], hb[i], tau);
+            let slack = m2 * tau.powi(3) / 12.0;
+            let up = if definite {
+                total
+            } else {
+                (lin + slack).max(total)
+            };
+            own[i] = self.rtol * total.max(lin - slack);
+            let allowed = budget.map_or(own[i] + self.floor * tau, |b| b[i]);
+            if up - total > allowed {
+                split = true;
+            }
+            bounds.push((total, up, ha[i] * hb[i] < 0.0));
+        }
+        if split && depth < MAX_DEPTH {
+            let half: Vec<f64> = match budget {
+                Some(b) => b.iter().map(|v| 0.5 * v).collect(),
+                None => own.iter().map(|v| 0.5 * (v + self.floor * tau)).collect(),
+            };
+            self.level(m - 1)?;
+            let zm = &self.levels[&(m - 1)].phi * z;
+            self.interval(z, m - 1, depth + 1, Some(&half))?;
+            self.interval(&zm, m - 1, depth + 1, Some(&half))?;
+            return Ok(true);
+        }
+        self.intervals += 1;
+        for (i, (lo, up, change)) in bounds.into_iter().enumerate() {
+            self.lower[i] += lo;
+            self.upper[i] += up;
+            self.sign_changes += change as usize;
+        }
+        Ok(split)
+    }
+}
