@@ -11,6 +11,7 @@ optimisation. The simulation core is Rust; this package is the Python front.
 >>> res = fuzzy_l1.simulate(sc, fuzzy_l1.PAPER_REFERENCE_PARAMS)   # fuzzy gain
 """
 
+from ._analysis import L1Analysis, analyze, delay_margin, l1_norm
 from ._core import __version__
 from .errors import (
     CheckpointError,
@@ -61,6 +62,7 @@ __all__ = [
     "FuzzyVariable",
     "GainScheduleSettings",
     "InputChannel",
+    "L1Analysis",
     "Integrator",
     "L1Settings",
     "NonFiniteError",
@@ -80,7 +82,10 @@ __all__ = [
     "SimResult",
     "Term",
     "Unmodeled",
+    "analyze",
     "cost_batch",
+    "delay_margin",
+    "l1_norm",
     "load_experiment",
     "optimize",
     "paper_case_path",

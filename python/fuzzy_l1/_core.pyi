@@ -82,3 +82,22 @@ def reference_eval(
     spec: dict[str, Any], t: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""
+def l1_norm(
+    a: NDArray[np.float64], b: list[float], c: NDArray[np.float64], d: list[float], rtol: float = ...
+) -> tuple[float, float, float, dict[str, Any]]: ...
+def loop_margins(a: NDArray[np.float64], b: list[float], c: list[float]) -> dict[str, Any]: ...
+def reference_loop(
+    model: Model, k: float, omega: float = 1.0, form: str = "model"
+) -> dict[str, Any]: ...
+def analysis_grid(
+    model: Model,
+    ks: list[float],
+    omegas: list[float],
+    lipschitz: float,
+    form: str = "model",
+    rtol: float = ...,
+    workers: int | None = None,
+) -> dict[str, NDArray[np.float64]]: ...
+def lipschitz_slopes(
+    model: Model, t: list[float], x: NDArray[np.float64], u: list[float]
+) -> NDArray[np.float64]: ...

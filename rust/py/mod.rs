@@ -5,6 +5,7 @@
 //! let Python deliver signals; Ctrl-C sets the core's cancel flag and raises
 //! `KeyboardInterrupt`.
 
+mod analysis;
 mod convert;
 mod errors;
 mod expr;
@@ -307,6 +308,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cost_batch, m)?)?;
     m.add_function(wrap_pyfunction!(cost, m)?)?;
     m.add_function(wrap_pyfunction!(project, m)?)?;
+    analysis::register(m)?;
     m.add_function(wrap_pyfunction!(expr::expr_eval, m)?)?;
     m.add_function(wrap_pyfunction!(expr::expr_rate, m)?)?;
     m.add_function(wrap_pyfunction!(expr::reference_eval, m)?)?;
