@@ -264,7 +264,9 @@ def _lipschitz_check(scenario, lip: float) -> dict:
     raw = _core.simulate(scenario.model, None, True)
     t, x, u = np.asarray(raw["t"]), np.asarray(raw["x"]), np.asarray(raw["u"])
     keep = np.all(np.isfinite(x), axis=1) & np.isfinite(u)
-    slopes = np.asarray(_core.lipschitz_slopes(scenario.model, list(t[keep]), x[keep], list(u[keep])))
+    slopes = np.asarray(
+        _core.lipschitz_slopes(scenario.model, list(t[keep]), x[keep], list(u[keep]))
+    )
     worst = float(slopes.max()) if slopes.size else 0.0
     at = float(t[keep][int(slopes.argmax())]) if slopes.size else 0.0
     return {

@@ -42,7 +42,11 @@ def notes_for(res) -> tuple[str, ...]:
     chk = res.lipschitz_check
     if chk is not None:
         verdict = "within" if chk["holds_on_samples"] else "ABOVE"
-        extra = " (the simulation diverged; slopes are from before it stopped)" if chk["diverged"] else ""
+        extra = (
+            " (the simulation diverged; slopes are from before it stopped)"
+            if chk["diverged"]
+            else ""
+        )
         notes.append(
             f"Sampled premise: the largest local slope ‖∇ₓf‖₁ along the fixed-gain simulation "
             f"(k = {chk['k']:g}) is {chk['max_slope']:.4g} at t = {chk['t_max_slope']:.3g} s, "
@@ -50,8 +54,10 @@ def notes_for(res) -> tuple[str, ...]:
             "never prove it, and z is held at its sampled value."
         )
     if not res.hurwitz.all():
-        notes.append("Where the reference loop is not Hurwitz its L1 norm is infinite and "
-                     "nothing is certified there.")
+        notes.append(
+            "Where the reference loop is not Hurwitz its L1 norm is infinite and "
+            "nothing is certified there."
+        )
     return tuple(notes)
 
 
@@ -61,9 +67,11 @@ def _fmt(v: float) -> str:
 
 def summary(res) -> str:
     """Plain text: certified ranges, λ and margins at the ends of the k grid."""
-    lines = [f"form: {res.form}; L = {res.lipschitz:g}; k in [{res.k[0]:.4g}, {res.k[-1]:.4g}] "
-             f"({res.k.size} values); ω = {np.array2string(res.omega, precision=4)}",
-             f"certified at each fixed k in {_interval_text(res.certified_k)}"]
+    lines = [
+        f"form: {res.form}; L = {res.lipschitz:g}; k in [{res.k[0]:.4g}, {res.k[-1]:.4g}] "
+        f"({res.k.size} values); ω = {np.array2string(res.omega, precision=4)}",
+        f"certified at each fixed k in {_interval_text(res.certified_k)}",
+    ]
     for j, w in enumerate(res.omega):
         i = int(np.argmin(res.tdm[:, j]))
         lines.append(
@@ -73,14 +81,18 @@ def summary(res) -> str:
     return "\n".join(lines)
 
 
-def report_section(analyses: dict, figure_dir: str | Path | None = None, heading: str = "##") -> str:
+def report_section(
+    analyses: dict, figure_dir: str | Path | None = None, heading: str = "##"
+) -> str:
     """Markdown for the reproduction report: one row per analysed case (``analyses`` maps
     a case label to its :class:`L1Analysis`), the certified ranges, and a verdict on the
     paper's stability remark (that the fixed gain k = 20 is inside the stable range).
     With ``figure_dir`` a figure per case is written there and linked."""
     out = [f"{heading} Design analysis (frozen-gain L1 condition and margins)", ""]
-    out.append("| case | form | certified k (every ω of the grid) | λ at k_fixed | "
-               "TDM at k_fixed (s) | k_fixed certified |")
+    out.append(
+        "| case | form | certified k (every ω of the grid) | λ at k_fixed | "
+        "TDM at k_fixed (s) | k_fixed certified |"
+    )
     out.append("|---|---|---|---|---|---|")
     for label, res in analyses.items():
         kf = _k_fixed(res)
@@ -88,8 +100,10 @@ def report_section(analyses: dict, figure_dir: str | Path | None = None, heading
         lam = max(res.lam[i, :])
         tdm = min(res.tdm[i, :])
         ok = bool(res.certified[i, :].all())
-        out.append(f"| {label} | {res.form} | {_interval_text(res.certified_k)} | {_fmt(lam)} | "
-                   f"{_fmt(tdm)} | {'yes' if ok else 'no'} |")
+        out.append(
+            f"| {label} | {res.form} | {_interval_text(res.certified_k)} | {_fmt(lam)} | "
+            f"{_fmt(tdm)} | {'yes' if ok else 'no'} |"
+        )
         if figure_dir is not None:
             path = Path(figure_dir) / f"analysis_{label}.png"
             fig = res.plot()
@@ -100,8 +114,10 @@ def report_section(analyses: dict, figure_dir: str | Path | None = None, heading
             out.append("")
             out.append(f"![analysis {label}]({path.name})")
     out.append("")
-    out.append("The certificate holds at each fixed k; it does not cover the switching fuzzy "
-               "schedule, and it assumes the Lipschitz bound (notes of each analysis).")
+    out.append(
+        "The certificate holds at each fixed k; it does not cover the switching fuzzy "
+        "schedule, and it assumes the Lipschitz bound (notes of each analysis)."
+    )
     return "\n".join(out)
 
 

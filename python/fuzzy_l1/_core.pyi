@@ -82,8 +82,13 @@ def reference_eval(
     spec: dict[str, Any], t: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""
+
 def l1_norm(
-    a: NDArray[np.float64], b: list[float], c: NDArray[np.float64], d: list[float], rtol: float = ...
+    a: NDArray[np.float64],
+    b: list[float],
+    c: NDArray[np.float64],
+    d: list[float],
+    rtol: float = ...,
 ) -> tuple[float, float, float, dict[str, Any]]: ...
 def loop_margins(a: NDArray[np.float64], b: list[float], c: list[float]) -> dict[str, Any]: ...
 def reference_loop(
