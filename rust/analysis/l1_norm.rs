@@ -18,8 +18,6 @@
 //! The bracket is exact in exact arithmetic; in floating point it carries the rounding of a
 //! few matrix products per interval (relative ~1e-14), far below the widths it reports.
 
-use std::collections::HashMap;
-
 use nalgebra::{DMatrix, DVector};
 
 use super::gramian::{balance, Lyapunov};
@@ -28,13 +26,16 @@ use crate::design;
 use crate::error::{CoreError, Result};
 
 /// Target relative width of the bracket (the achieved width is reported).
-pub const DEFAULT_RTOL: f64 = 2e-7;
+pub const DEFAULT_RTOL: f64 = 5e-7;
 
 /// Limit on the number of intervals, a guard against pathological inputs.
 const MAX_INTERVALS: usize = 2_000_000;
 
 /// Deepest bisection of one interval.
 const MAX_DEPTH: u32 = 30;
+
+/// Step levels `τ₀2ᵐ` range over `m ∈ [−LEVEL_OFFSET, LEVEL_OFFSET)`.
+const LEVEL_OFFSET: i32 = 64;
 
 /// The bracket of an L1 norm.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,6 +123,13 @@ pub fn l1_norm(
     rtol: f64,
 ) -> Result<L1Bracket> {
     check_system(a, b, c, d)?;
+    if a.nrows() > STACK || c.nrows() > STACK {
+        return Err(CoreError::OutOfRange {
+            field: "A".into(),
+            value: a.nrows().max(c.nrows()) as f64,
+            allowed: format!("at most {STACK} states and outputs"),
+        });
+    }
     let p = c.nrows();
     let feed: Vec<f64> = d.iter().map(|v| v.abs()).collect();
     if a.nrows() == 0 {
@@ -205,10 +213,11 @@ struct Walker {
     rtol: f64,
     /// A lower bound of the norm known in advance (the DC gain), for absolute floors.
     scale0: f64,
-    levels: HashMap<i32, Level>,
+    /// Step levels `m` stored at `m + LEVEL_OFFSET`.
+    levels: Vec<Option<Level>>,
     /// Absolute gap allowed per second of horizon (a share of the norm's tolerance).
     floor: f64,
-    z: DVector<f64>,
+    z: Vec<f64>,
     t: f64,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -271,9 +280,9 @@ impl Walker {
             tau0: 1.0 / rho.max(alpha),
             rtol,
             scale0: dc,
-            levels: HashMap::new(),
+            levels: (0..2 * LEVEL_OFFSET).map(|_| None).collect(),
             floor: 0.0,
-            z: b,
+            z: b.as_slice().to_vec(),
             t: 0.0,
             lower: vec![0.0; p],
             upper: vec![0.0; p],
@@ -283,32 +292,28 @@ impl Walker {
     }
 
     fn level(&mut self, m: i32) -> Result<&Level> {
-        if !self.levels.contains_key(&m) {
-            let tau = self.tau0 * 2f64.powi(m);
+        let idx = (m + LEVEL_OFFSET).clamp(0, 2 * LEVEL_OFFSET - 1) as usize;
+        if self.levels[idx].is_none() {
+            let tau = self.tau0 * 2f64.powi(idx as i32 - LEVEL_OFFSET);
             let st = vanloan::step(&self.a, tau)?;
             let c_psi = &self.c * &st.psi;
-            self.levels.insert(
-                m,
-                Level {
-                    tau,
-                    phi: st.phi,
-                    c_psi,
-                },
-            );
+            self.levels[idx] = Some(Level {
+                tau,
+                phi: st.phi,
+                c_psi,
+            });
         }
-        Ok(&self.levels[&m])
+        Ok(self.levels[idx].as_ref().expect("level just built"))
     }
 
-    fn energy(&self, v: &DVector<f64>) -> f64 {
-        (v.transpose() * &self.p_mat * v)[(0, 0)].max(0.0).sqrt()
+    fn energy(&self, v: &[f64]) -> f64 {
+        quad(&self.p_mat, v).max(0.0).sqrt()
     }
 
     fn tails(&self) -> Vec<f64> {
         self.grams
             .iter()
-            .map(|w| {
-                ((self.z.transpose() * w * &self.z)[(0, 0)].max(0.0) / (2.0 * self.alpha)).sqrt()
-            })
+            .map(|w| (quad(w, &self.z).max(0.0) / (2.0 * self.alpha)).sqrt())
             .collect()
     }
 
@@ -318,8 +323,12 @@ impl Walker {
         // Steps longer than a few decay times gain nothing and lose the bound's tightness.
         let m_max = ((4.0 / self.alpha / self.tau0).log2().floor() as i32).max(0);
         let mut calm = 0;
+        let mut tails = self.tails();
         loop {
-            let tails = self.tails();
+            // The tail test costs p quadratic forms; every fourth interval is often enough.
+            if self.intervals % 4 == 0 {
+                tails = self.tails();
+            }
             let scale = self.lower.iter().cloned().fold(self.scale0, f64::max);
             let done = tails.iter().all(|&t| t <= 0.1 * self.rtol * scale);
             if done || self.intervals >= MAX_INTERVALS {
@@ -332,9 +341,14 @@ impl Walker {
             self.floor = 1e-2 * self.rtol * scale * self.alpha;
             let refined = self.interval(&z, m, 0, None)?;
             let lv = self.level(m)?;
-            let (tau, next) = (lv.tau, &lv.phi * &z);
+            let tau = lv.tau;
+            let mut next = vec![0.0; z.len()];
+            mv(&lv.phi, &z, &mut next);
             self.t += tau;
             self.z = next;
+            if self.intervals % 4 != 0 {
+                tails = self.tails();
+            }
             if refined {
                 m -= 1;
                 calm = 0;
@@ -347,6 +361,97 @@ impl Walker {
             }
         }
     }
+}
+
+/// Largest system order (states) the bracket accepts; scratch lives on the stack.
+pub const STACK: usize = 48;
+
+/// `out = M x` for a column-major `M` (`out.len()` rows used).
+#[inline]
+fn mv(m: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
+    let rows = m.nrows();
+    out[..rows].iter_mut().for_each(|v| *v = 0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        let col = &m.as_slice()[j * rows..(j + 1) * rows];
+        for i in 0..rows {
+            out[i] += col[i] * xj;
+        }
+    }
+}
+
+/// `xᵀ M x`.
+#[inline]
+fn quad(m: &DMatrix<f64>, x: &[f64]) -> f64 {
+    let n = x.len();
+    let mut s = 0.0;
+    for j in 0..n {
+        let col = &m.as_slice()[j * n..(j + 1) * n];
+        let mut c = 0.0;
+        for i in 0..n {
+            c += col[i] * x[i];
+        }
+        s += c * x[j];
+    }
+    s
+}
+
+/// The cubic Hermite interpolant `H` of `h` on `[0, τ]` from values and slopes at both
+/// ends: returns `(∫₀^τ |H|, min |H|)`, exactly (roots of the cubic found by bisection on
+/// its monotone pieces).
+fn hermite_abs(ha: f64, hb: f64, da: f64, db: f64, tau: f64) -> (f64, f64) {
+    // H(t τ) = c0 + c1 t + c2 t² + c3 t³ on t ∈ [0, 1].
+    let (c0, c1) = (ha, tau * da);
+    let c2 = -3.0 * ha - 2.0 * tau * da + 3.0 * hb - tau * db;
+    let c3 = 2.0 * ha + tau * da - 2.0 * hb + tau * db;
+    let poly = |t: f64| c0 + t * (c1 + t * (c2 + t * c3));
+    let prim = |t: f64| t * (c0 + t * (c1 / 2.0 + t * (c2 / 3.0 + t * c3 / 4.0)));
+    // Critical points (roots of 3c3 t² + 2c2 t + c1) split [0, 1] into monotone pieces.
+    let mut cuts = [0.0, 1.0, 1.0, 1.0];
+    let mut nc = 1;
+    let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
+    let mut crit = |t: f64| {
+        if t > 0.0 && t < 1.0 {
+            cuts[nc] = t;
+            nc += 1;
+        }
+    };
+    if qa.abs() > 1e-300 {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            crit((-qb - r) / (2.0 * qa));
+            crit((-qb + r) / (2.0 * qa));
+        }
+    } else if qb != 0.0 {
+        crit(-qc / qb);
+    }
+    cuts[nc] = 1.0;
+    let pts = &mut cuts[..=nc];
+    pts.sort_by(f64::total_cmp);
+    let mut min_abs = f64::INFINITY;
+    let mut total = 0.0;
+    for w in pts.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        let (fl, fh) = (poly(lo), poly(hi));
+        min_abs = min_abs.min(fl.abs()).min(fh.abs());
+        if fl * fh < 0.0 {
+            min_abs = 0.0;
+            let (a0, b0) = (lo, hi);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if (poly(mid) > 0.0) == (fl > 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let r = 0.5 * (lo + hi);
+            total += (prim(r) - prim(a0)).abs() + (prim(b0) - prim(r)).abs();
+        } else {
+            total += (prim(w[1]) - prim(w[0])).abs();
+        }
+    }
+    (tau * total, min_abs)
 }
 
 /// `∫₀^τ |ℓ|` of the linear interpolant `ℓ` from `ha` to `hb`.
@@ -362,56 +467,65 @@ impl Walker {
     /// Adds interval `[t, t + τ₀2ᵐ]` starting from `z` to the sums; returns whether it had
     /// to be bisected. `budget` is the gap each output may leave on this interval (`None`
     /// at the top level, where it is set from the interval's own lower bound).
-    fn interval(
-        &mut self,
-        z: &DVector<f64>,
-        m: i32,
-        depth: u32,
-        budget: Option<&[f64]>,
-    ) -> Result<bool> {
-        self.level(m)?;
-        let lv = &self.levels[&m];
+    fn interval(&mut self, z: &[f64], m: i32, depth: u32, budget: Option<&[f64]>) -> Result<bool> {
+        let n = self.a.nrows();
+        let mut zb = [0.0; STACK];
+        let mut buf = [0.0; STACK];
+        let (mut integ, mut ha, mut hb, mut da) =
+            ([0.0; STACK], [0.0; STACK], [0.0; STACK], [0.0; STACK]);
+        let lv = self.level(m)?;
         let tau = lv.tau;
-        let zb = &lv.phi * z;
-        let integ = &lv.c_psi * z;
-        let ha = &self.c * z;
-        let hb = &self.c * &zb;
-        let da = &self.ca * z;
-        let a2n = self.energy(&(&self.a2 * z));
+        mv(&lv.phi, z, &mut zb[..n]);
+        mv(&lv.c_psi, z, &mut integ);
+        mv(&self.c, z, &mut ha);
+        mv(&self.c, &zb[..n], &mut hb);
+        mv(&self.ca, z, &mut da);
+        mv(&self.a2, z, &mut buf[..n]);
+        let a2n = self.energy(&buf[..n]);
+        let mut a4z = [0.0; STACK];
+        mv(&self.a2, &buf[..n], &mut a4z[..n]);
+        let a4n = self.energy(&a4z[..n]);
+        let mut db = [0.0; STACK];
+        mv(&self.ca, &zb[..n], &mut db);
         let p = self.c.nrows();
         let mut own = vec![0.0; p];
         let mut bounds = Vec::with_capacity(p);
         let mut split = false;
         for i in 0..p {
             let m2 = self.c_dual[i] * a2n;
+            let m4 = self.c_dual[i] * a4n;
             let total = integ[i].abs();
             let same = ha[i] * hb[i] > 0.0;
-            // Sign-definite by the endpoint test, or monotone with no sign change.
+            let (herm, herm_min) = hermite_abs(ha[i], hb[i], da[i], db[i], tau);
+            // |h − H| ≤ M₄ s²(τ − s)²/24: at most M₄τ⁴/384, in integral M₄τ⁵/720.
+            let herm_slack = m4 * tau.powi(5) / 720.0;
+            // Sign-definite by the endpoint test, by monotonicity, or by the cubic.
             let definite = (same && ha[i].abs().min(hb[i].abs()) > m2 * tau * tau / 8.0)
-                || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0);
-            let lin = abs_linear(ha[i], hb[i], tau);
-            let slack = m2 * tau.powi(3) / 12.0;
+                || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0)
+                || herm_min > m4 * tau.powi(4) / 384.0;
+            let lin = abs_linear(ha[i], hb[i], tau) + m2 * tau.powi(3) / 12.0;
             let up = if definite {
                 total
             } else {
-                (lin + slack).max(total)
+                lin.min(herm + herm_slack).max(total)
             };
-            own[i] = self.rtol * total.max(lin - slack);
+            let lo = total.max(herm - herm_slack).min(up);
+            own[i] = self.rtol * lo;
             let allowed = budget.map_or(own[i] + self.floor * tau, |b| b[i]);
-            if up - total > allowed {
+            if up - lo > allowed {
                 split = true;
             }
-            bounds.push((total, up, ha[i] * hb[i] < 0.0));
+            bounds.push((lo, up, ha[i] * hb[i] < 0.0));
         }
         if split && depth < MAX_DEPTH {
             let half: Vec<f64> = match budget {
                 Some(b) => b.iter().map(|v| 0.5 * v).collect(),
                 None => own.iter().map(|v| 0.5 * (v + self.floor * tau)).collect(),
             };
-            self.level(m - 1)?;
-            let zm = &self.levels[&(m - 1)].phi * z;
+            let mut zm = [0.0; STACK];
+            mv(&self.level(m - 1)?.phi, z, &mut zm[..n]);
             self.interval(z, m - 1, depth + 1, Some(&half))?;
-            self.interval(&zm, m - 1, depth + 1, Some(&half))?;
+            self.interval(&zm[..n], m - 1, depth + 1, Some(&half))?;
             return Ok(true);
         }
         self.intervals += 1;

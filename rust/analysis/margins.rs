@@ -6,7 +6,7 @@
 //! smallest delay `τ` with `L(jω_c) e^{−jω_cτ} = −1`, so the time-delay margin is
 //! `min over crossovers of mod(arg L(jω_c) + π, 2π) / ω_c` (Cao & Hovakimyan, IEEE TAC 2010).
 //! A sign-change search can miss two crossovers closer together than the grid spacing;
-//! the grid (60 points per decade over the system's own frequency span) makes that a
+//! the grid (30 points per decade, two decades beyond the system's own frequency span) makes that a
 //! near-tangency of `|L|` to 1, which changes the margin only to the same near-tangency.
 
 use std::f64::consts::PI;
@@ -16,7 +16,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 use crate::design;
 
 /// Grid density of the bracketing search.
-const PER_DECADE: f64 = 60.0;
+const PER_DECADE: f64 = 30.0;
 
 /// Margins of one loop (angles in rad, frequencies in rad/s, delays in s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,68 +37,134 @@ pub struct Margins {
     pub phase_crossover: f64,
 }
 
-/// Frequency response of `L(jw) = −C_o (jwI − A_o)⁻¹ B_o`.
+/// Largest loop order evaluated on the stack (larger loops use the heap).
+const STACK: usize = 24;
+
+/// Frequency response of `L(jw) = −C_o (jwI − A_o)⁻¹ B_o`, by Gaussian elimination with
+/// partial pivoting on `(jwI − A_o)` (small dense systems; no allocation up to 24 states).
 pub struct LoopResponse<'a> {
     a: &'a DMatrix<f64>,
-    b: DVector<Complex<f64>>,
-    c: DMatrix<Complex<f64>>,
+    b: &'a DVector<f64>,
+    c: &'a DMatrix<f64>,
 }
 
 impl<'a> LoopResponse<'a> {
     /// The response of the open loop `(A_o, B_o, C_o)`.
-    pub fn new(a: &'a DMatrix<f64>, b: &DVector<f64>, c: &DMatrix<f64>) -> Self {
-        LoopResponse {
-            a,
-            b: b.map(|v| Complex::new(v, 0.0)),
-            c: c.map(|v| Complex::new(v, 0.0)),
-        }
+    pub fn new(a: &'a DMatrix<f64>, b: &'a DVector<f64>, c: &'a DMatrix<f64>) -> Self {
+        LoopResponse { a, b, c }
     }
 
     /// `L(jw)`; infinite where `jw` is a pole.
     pub fn eval(&self, w: f64) -> Complex<f64> {
         let n = self.a.nrows();
-        let m = DMatrix::from_fn(n, n, |i, j| {
-            let re = -self.a[(i, j)];
-            Complex::new(re, if i == j { w } else { 0.0 })
-        });
-        match m.lu().solve(&self.b) {
-            Some(x) => -(&self.c * x)[(0, 0)],
-            None => Complex::new(f64::INFINITY, 0.0),
+        if n > STACK {
+            let m = DMatrix::from_fn(n, n, |i, j| {
+                Complex::new(-self.a[(i, j)], if i == j { w } else { 0.0 })
+            });
+            let b = self.b.map(|v| Complex::new(v, 0.0));
+            return match m.lu().solve(&b) {
+                Some(x) => -(0..n).map(|j| x[j] * self.c[(0, j)]).sum::<Complex<f64>>(),
+                None => Complex::new(f64::INFINITY, 0.0),
+            };
         }
+        let zero = Complex::new(0.0, 0.0);
+        let mut m = [[zero; STACK + 1]; STACK];
+        for i in 0..n {
+            for j in 0..n {
+                m[i][j] = Complex::new(-self.a[(i, j)], if i == j { w } else { 0.0 });
+            }
+            m[i][n] = Complex::new(self.b[i], 0.0);
+        }
+        for col in 0..n {
+            let piv = (col..n)
+                .max_by(|&p, &q| m[p][col].norm_sqr().total_cmp(&m[q][col].norm_sqr()))
+                .unwrap_or(col);
+            if m[piv][col].norm_sqr() == 0.0 {
+                return Complex::new(f64::INFINITY, 0.0);
+            }
+            m.swap(piv, col);
+            let inv = m[col][col].inv();
+            for r in col + 1..n {
+                let f = m[r][col] * inv;
+                if f != zero {
+                    for j in col..=n {
+                        let v = m[col][j];
+                        m[r][j] -= f * v;
+                    }
+                }
+            }
+        }
+        let mut x = [zero; STACK];
+        for i in (0..n).rev() {
+            let mut acc = m[i][n];
+            for j in i + 1..n {
+                acc -= m[i][j] * x[j];
+            }
+            x[i] = acc / m[i][i];
+        }
+        -(0..n).map(|j| x[j] * self.c[(0, j)]).sum::<Complex<f64>>()
     }
 }
 
-/// Bisection of a sign change of `g` on `[lo, hi]` (geometric mid-points), to 1e-13 relative.
-fn refine(mut lo: f64, mut hi: f64, g: impl Fn(f64) -> f64) -> f64 {
-    let g_lo = g(lo);
-    for _ in 0..200 {
-        let mid = (lo * hi).sqrt();
-        if hi - lo <= 1e-13 * hi {
+/// A sign change of `g` on `[lo, hi]`, refined in `ln w` by the Illinois variant of
+/// regula falsi (bracketing, superlinear) to 1e-13 relative.
+fn refine(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
+    let (mut a, mut b) = (lo.ln(), hi.ln());
+    let (mut fa, mut fb) = (g(lo), g(hi));
+    let mut side = 0;
+    for _ in 0..100 {
+        if (b - a).abs() <= 1e-13 {
             break;
         }
-        if (g(mid) > 0.0) == (g_lo > 0.0) {
-            lo = mid;
+        let mut c = b - fb * (b - a) / (fb - fa);
+        if !(c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = g(c.exp());
+        if fc == 0.0 {
+            return c.exp();
+        }
+        if (fc > 0.0) == (fb > 0.0) {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
         } else {
-            hi = mid;
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+        // Stop once the bracket is tight in the variable we return.
+        if (b - a).abs() <= 1e-13 * (1.0 + a.abs().max(b.abs())) {
+            break;
         }
     }
-    (lo * hi).sqrt()
+    (0.5 * (a + b)).exp()
 }
 
-/// The frequency span to search: three decades beyond the fastest and slowest dynamics.
+/// The frequency span to search: two decades beyond the fastest and slowest dynamics.
 fn span(a_open: &DMatrix<f64>, a_closed: &DMatrix<f64>) -> (f64, f64) {
     let mags: Vec<f64> = design::eigenvalues(a_open)
         .into_iter()
         .chain(design::eigenvalues(a_closed))
         .map(|l| l.re.hypot(l.im))
-        .filter(|&m| m > 0.0 && m.is_finite())
+        .filter(|&m| m.is_finite())
         .collect();
+    // Integrators come out of the eigenvalue solver as ~1e-13 rather than 0; only modes
+    // above roundoff of the largest one set the span.
+    let top = mags.iter().cloned().fold(0.0, f64::max);
+    let mags: Vec<f64> = mags.into_iter().filter(|&m| m > 1e-9 * top).collect();
     let lo = mags.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = mags.iter().cloned().fold(0.0, f64::max);
     if mags.is_empty() {
         (1e-3, 1e3)
     } else {
-        (lo * 1e-3, hi * 1e3)
+        (lo * 1e-2, hi * 1e2)
     }
 }
 

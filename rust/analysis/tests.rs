@@ -181,3 +181,29 @@ fn explore_case3() {
             l1.map(|b| (b.relative_width(), b.intervals, b.sign_changes)), t0.elapsed().as_micros());
     }
 }
+
+#[test]
+#[ignore]
+fn explore_cost() {
+    use super::reference_loop::ReferenceLoop;
+    let model = Model::new(&ModelSpec::paper(3).unwrap()).unwrap();
+    let lp = ReferenceLoop::new(&model, 18.0, 1.0, Form::Model).unwrap();
+    let d = vec![0.0; 2];
+    for _ in 0..3 {
+        let t0 = std::time::Instant::now();
+        let br = l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap();
+        println!("{:?} {:?}", t0.elapsed(), br);
+    }
+    println!("{}", lp.a_closed);
+    let t0 = std::time::Instant::now();
+    for _ in 0..100 {
+        let _ = vanloan::step(&lp.a_closed, 0.01).unwrap();
+    }
+    println!("vanloan {:?}", t0.elapsed() / 100);
+    let t0 = std::time::Instant::now();
+    for _ in 0..100 {
+        let _ = super::margins(&lp.a_open, &lp.b_open, &lp.c_open, &lp.a_closed, true);
+    }
+    println!("margins {:?}", t0.elapsed() / 100);
+    println!("{:?}", crate::design::eigenvalues(&lp.a_open));
+}
