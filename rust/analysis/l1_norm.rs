@@ -346,9 +346,6 @@ impl Walker {
             mv(&lv.phi, &z, &mut next);
             self.t += tau;
             self.z = next;
-            if self.intervals % 4 != 0 {
-                tails = self.tails();
-            }
             if refined {
                 m -= 1;
                 calm = 0;
@@ -364,7 +361,7 @@ impl Walker {
 }
 
 /// Largest system order (states) the bracket accepts; scratch lives on the stack.
-pub const STACK: usize = 48;
+pub const STACK: usize = 24;
 
 /// `out = M x` for a column-major `M` (`out.len()` rows used).
 #[inline]
@@ -437,15 +434,49 @@ fn hermite_abs(ha: f64, hb: f64, da: f64, db: f64, tau: f64) -> (f64, f64) {
         if fl * fh < 0.0 {
             min_abs = 0.0;
             let (a0, b0) = (lo, hi);
+            // Illinois regula falsi on a monotone piece: superlinear, always bracketing.
+            let (mut f_lo, mut f_hi) = (fl, fh);
+            let mut side = 0;
             for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if (poly(mid) > 0.0) == (fl > 0.0) {
-                    lo = mid;
+                if hi - lo <= 1e-13 {
+                    break;
+                }
+                let mut c = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+                if !(c > lo && c < hi) {
+                    c = 0.5 * (lo + hi);
+                }
+                let fc = poly(c);
+                if fc == 0.0 {
+                    lo = c;
+                    hi = c;
+                    break;
+                }
+                if (fc > 0.0) == (f_lo > 0.0) {
+                    lo = c;
+                    f_lo = fc;
+                    if side == 1 {
+                        f_hi *= 0.5;
+                    }
+                    side = 1;
                 } else {
-                    hi = mid;
+                    hi = c;
+                    f_hi = fc;
+                    if side == -1 {
+                        f_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+                if f_lo.abs().min(f_hi.abs()) <= 1e-15 * (fl.abs() + fh.abs()) {
+                    break;
                 }
             }
-            let r = 0.5 * (lo + hi);
+            let r = if hi - lo <= 1e-13 || poly(lo).abs() == poly(hi).abs() {
+                0.5 * (lo + hi)
+            } else if poly(lo).abs() < poly(hi).abs() {
+                lo
+            } else {
+                hi
+            };
             total += (prim(r) - prim(a0)).abs() + (prim(b0) - prim(r)).abs();
         } else {
             total += (prim(w[1]) - prim(w[0])).abs();

@@ -187,13 +187,18 @@ fn explore_case3() {
 fn explore_cost() {
     use super::reference_loop::ReferenceLoop;
     let model = Model::new(&ModelSpec::paper(3).unwrap()).unwrap();
-    let lp = ReferenceLoop::new(&model, 18.0, 1.0, Form::Model).unwrap();
+    let lp = ReferenceLoop::new(&model, 20.0, 10.0, Form::Model).unwrap();
     let d = vec![0.0; 2];
-    for _ in 0..3 {
-        let t0 = std::time::Instant::now();
-        let br = l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap();
-        println!("{:?} {:?}", t0.elapsed(), br);
+    let t0 = std::time::Instant::now();
+    for _ in 0..200 {
+        let _ = l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap();
     }
+    println!("l1 {:?}", t0.elapsed() / 200);
+    println!(
+        "{:?}",
+        l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap()
+    );
+    println!("{:?}", crate::design::eigenvalues(&lp.a_closed));
     println!("{}", lp.a_closed);
     let t0 = std::time::Instant::now();
     for _ in 0..100 {
