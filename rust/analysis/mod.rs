@@ -8,6 +8,7 @@
 pub mod batch;
 pub mod expm;
 pub mod gramian;
+pub mod interp;
 pub mod l1_norm;
 pub mod lipschitz;
 pub mod margins;

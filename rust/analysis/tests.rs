@@ -162,53 +162,18 @@ fn standard_form_delay_margin_closed_form() {
 }
 
 #[test]
-#[ignore]
-fn explore_case3() {
-    let model = Model::new(&ModelSpec::paper(3).unwrap()).unwrap();
-    let s = Settings {
-        form: Form::Model,
-        lipschitz: 10.0,
-        rtol: DEFAULT_RTOL,
-    };
-    for k in [
-        1.0, 5.0, 10.0, 15.0, 18.0, 18.4, 18.5, 19.0, 19.5, 20.0, 25.0,
-    ] {
-        let t0 = std::time::Instant::now();
-        let p = analyse_point(&model, k, 1.0, &s).unwrap();
-        let l1 = p.l1.clone();
-        println!("k={k} hurwitz={} absc={:.4} lambda={:.6} up={:.6} cert={} tdm={:.5e} pm={:.4} gm={:.4} [{:?}] {:?}us",
-            p.hurwitz, p.abscissa, p.lambda, p.lambda_upper, p.certified, p.margins.tdm, p.margins.phase_margin, p.margins.gain_margin_upper,
-            l1.map(|b| (b.relative_width(), b.intervals, b.sign_changes)), t0.elapsed().as_micros());
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_cost() {
-    use super::reference_loop::ReferenceLoop;
-    let model = Model::new(&ModelSpec::paper(3).unwrap()).unwrap();
-    let lp = ReferenceLoop::new(&model, 20.0, 10.0, Form::Model).unwrap();
-    let d = vec![0.0; 2];
-    let t0 = std::time::Instant::now();
-    for _ in 0..200 {
-        let _ = l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap();
-    }
-    println!("l1 {:?}", t0.elapsed() / 200);
-    println!(
-        "{:?}",
-        l1_norm(&lp.a_closed, &lp.b_f, &lp.c_x, &d, DEFAULT_RTOL).unwrap()
-    );
-    println!("{:?}", crate::design::eigenvalues(&lp.a_closed));
-    println!("{}", lp.a_closed);
-    let t0 = std::time::Instant::now();
-    for _ in 0..100 {
-        let _ = vanloan::step(&lp.a_closed, 0.01).unwrap();
-    }
-    println!("vanloan {:?}", t0.elapsed() / 100);
-    let t0 = std::time::Instant::now();
-    for _ in 0..100 {
-        let _ = super::margins(&lp.a_open, &lp.b_open, &lp.c_open, &lp.a_closed, true);
-    }
-    println!("margins {:?}", t0.elapsed() / 100);
-    println!("{:?}", crate::design::eigenvalues(&lp.a_open));
+fn hermite_abs_matches_fine_sum() {
+    use super::interp::hermite_abs;
+    // H(t) = (t − 0.3)(t − 0.8) t-ish cubic from its end data on [0, 2].
+    let h = |s: f64| (s - 0.6) * (s - 1.6) * (s + 0.5);
+    let dh = |s: f64| (s - 1.6) * (s + 0.5) + (s - 0.6) * (s + 0.5) + (s - 0.6) * (s - 1.6);
+    let (got, min_abs) = hermite_abs(h(0.0), h(2.0), dh(0.0), dh(2.0), 2.0);
+    let n = 2_000_000;
+    let fine: f64 = (0..n)
+        .map(|i| h((i as f64 + 0.5) * 2.0 / n as f64).abs())
+        .sum::<f64>()
+        * 2.0
+        / n as f64;
+    assert!((got - fine).abs() < 1e-9, "{got} vs {fine}");
+    assert_eq!(min_abs, 0.0);
 }
