@@ -7,11 +7,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-from reference_loop import f_case1, f_case2, reference
 from scipy.integrate import solve_ivp
 
 import fuzzy_l1
 from fuzzy_l1 import DesignError, _core
+from reference_loop import f_case1, f_case2, reference
 
 
 def with_k(sc, k, t_end=None):

@@ -19,7 +19,7 @@ __all__ = ["L1Analysis", "analyze", "delay_margin", "l1_norm", "loop_margins"]
 _FORMS = ("model", "standard")
 
 
-def l1_norm(A, B, C, D=None, *, rtol: float = 2e-7) -> tuple[float, float, float]:
+def l1_norm(A, B, C, D=None, *, rtol: float = 5e-7) -> tuple[float, float, float]:
     """L1 norm of the stable system ``(A, B, C, D)`` with one input: ``(value, lower, upper)``.
 
     ``A`` (n, n), ``B`` (n,) or (n, 1), ``C`` (p, n) or (n,), ``D`` (p,) or scalar
@@ -172,7 +172,7 @@ def analyze(
     form: str = "model",
     lipschitz: float | None = None,
     check_lipschitz: bool = True,
-    rtol: float = 2e-7,
+    rtol: float = 5e-7,
     workers: int | None = None,
 ) -> L1Analysis:
     """Analyses the L1 design of ``scenario`` at frozen filter gains.
