@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::l1_norm::{l1_norm, L1Bracket};
 use super::margins::{margins, Margins};
 use super::reference_loop::{Form, ReferenceLoop};
-use crate::design;
+use crate::control::design;
 use crate::error::{check_positive, CoreError, Result};
 use crate::model::Model;
 

@@ -23,7 +23,7 @@ use nalgebra::{DMatrix, DVector};
 use super::gramian::{balance, Lyapunov};
 use super::interp::{abs_linear, hermite_abs};
 use super::vanloan;
-use crate::design;
+use crate::control::design;
 use crate::error::{CoreError, Result};
 
 /// Target relative width of the bracket (the achieved width is reported).

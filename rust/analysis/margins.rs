@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use crate::design;
+use crate::control::design;
 
 /// Grid density of the bracketing search.
 const PER_DECADE: f64 = 30.0;

@@ -16,10 +16,10 @@ use std::ops::AddAssign;
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::control::lti::Siso;
 use crate::error::{check_positive, Result};
-use crate::lti::Siso;
+use crate::model::plant::InputChannel;
 use crate::model::Model;
-use crate::plant::InputChannel;
 
 /// Which loop to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::errors::IntoPyResult;
-use super::PyModel;
+use super::model::PyModel;
 use crate::analysis::{self, Form, ReferenceLoop, Settings};
 use crate::error::CoreError;
 
@@ -87,7 +87,7 @@ pub fn loop_margins<'py>(
     let (b, c) = (DVector::from_vec(b), DMatrix::from_row_slice(1, n, &c));
     let m = py.detach(|| {
         let closed = &a + &b * &c;
-        let stable = crate::design::eigenvalues(&closed)
+        let stable = crate::control::design::eigenvalues(&closed)
             .iter()
             .all(|l| l.re < 0.0);
         (analysis::margins(&a, &b, &c, &closed, stable), stable)
@@ -163,7 +163,9 @@ pub fn analysis_grid<'py>(
     };
     let pts = py
         .detach(|| {
-            crate::batch::with_threads(workers, || analysis::analyse_grid(&m, &ks, &omegas, &s))
+            crate::run::batch::with_threads(workers, || {
+                analysis::analyse_grid(&m, &ks, &omegas, &s)
+            })
         })
         .into_py_result()?
         .into_py_result()?;

@@ -1,0 +1,378 @@
+//! `Model`: a [`ModelSpec`] validated and designed, immutable, shared by every simulation of
+//! a batch.
+//!
+//! All validation happens in [`Model::new`], once: a `Model` that exists is runnable.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::integrator::{validate_multirate, IntegratorSpec, STARTUP_DECAYS};
+use super::l1::L1Controller;
+use super::plant::{InputChannel, Plant, Unmodeled};
+use super::reference::Reference;
+use super::spec::{Feedback, ModelSpec, PlantSpec, ScheduleSpec};
+use crate::control::design;
+use crate::control::lti::Siso;
+use crate::control::projection::ProjectionSet;
+use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
+use crate::num::MAX_N;
+
+/// The time grid of a run, in integer ticks so that no time is ever accumulated.
+///
+/// A tick is `dt` for RK4 and the start-up macro step for the multirate scheme; every
+/// sample, gain update and step boundary falls on a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Tick length in s.
+    pub tick: f64,
+    pub t_end: f64,
+    pub n_ticks: u64,
+    pub ticks_per_sample: u64,
+    pub ticks_per_gain: u64,
+    /// Ticks per macro step after start-up (1 for RK4).
+    pub ticks_per_step: u64,
+    /// Ticks of the careful start-up phase (0 for RK4).
+    pub startup_ticks: u64,
+}
+
+/// A validated, designed model: immutable, `Send + Sync`, shared by all threads of a batch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub plant: Plant,
+    pub l1: L1Controller,
+    pub schedule: ScheduleSpec,
+    pub reference: Reference,
+    pub timing: Timing,
+    pub integrator: IntegratorSpec,
+    pub sample_dt: f64,
+    pub gamma1: f64,
+    pub gamma2: f64,
+    /// `P` (row-major `n × n`), kept for reporting.
+    pub p: Vec<f64>,
+}
+
+/// Largest number of recorded samples a single simulation may ask for.
+pub const MAX_SAMPLES: u64 = 50_000_000;
+
+fn square(field: &str, v: &[f64], n: usize) -> Result<DMatrix<f64>> {
+    if v.len() != n * n {
+        return Err(CoreError::shape(
+            field,
+            format!("{n}x{n} = {} entries", n * n),
+            format!("{} entries", v.len()),
+        ));
+    }
+    check_all_finite(field, v)?;
+    Ok(DMatrix::from_row_slice(n, n, v))
+}
+
+fn vector(field: &str, v: &[f64], n: usize) -> Result<DVector<f64>> {
+    if v.len() != n {
+        return Err(CoreError::shape(
+            field,
+            format!("{n} entries"),
+            format!("{}", v.len()),
+        ));
+    }
+    check_all_finite(field, v)?;
+    Ok(DVector::from_column_slice(v))
+}
+
+/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative).
+fn ratio(field: &str, period: f64, dt: f64) -> Result<u64> {
+    let q = period / dt;
+    let k = q.round();
+    if k < 1.0 || (q - k).abs() > 1e-9 * q.max(1.0) {
+        return Err(CoreError::invalid(
+            field,
+            format!("{period} s must be a positive integer multiple of dt = {dt} s"),
+        ));
+    }
+    Ok(k as u64)
+}
+
+fn to_fixed_matrix(m: &DMatrix<f64>) -> [[f64; MAX_N]; MAX_N] {
+    let mut out = [[0.0; MAX_N]; MAX_N];
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            out[i][j] = m[(i, j)];
+        }
+    }
+    out
+}
+
+fn to_fixed_vector(v: &DVector<f64>) -> [f64; MAX_N] {
+    let mut out = [0.0; MAX_N];
+    out[..v.len()].copy_from_slice(v.as_slice());
+    out
+}
+
+fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
+    check_positive("t_end", spec.t_end)?;
+    check_positive("sample_dt", spec.sample_dt)?;
+    check_positive("schedule.gain_period", spec.schedule.gain_period)?;
+    let (tick, tick_field, ticks_per_step, startup_time) = match &spec.integrator {
+        IntegratorSpec::Rk4 => {
+            check_positive("dt", spec.dt)?;
+            (spec.dt, "dt", 1, 0.0)
+        }
+        IntegratorSpec::Multirate(m) => {
+            validate_multirate(m)?;
+            let per = ratio("integrator.macro_step", m.macro_step, m.startup_step)?;
+            let ts = m.startup_time.unwrap_or(STARTUP_DECAYS / slowest_pole);
+            (m.startup_step, "integrator.startup_step", per, ts)
+        }
+    };
+    let multiple = |field: &str, period: f64| {
+        ratio(field, period, tick).map_err(|_| {
+            CoreError::invalid(
+                field,
+                format!(
+                    "{period} s must be a positive integer multiple of {tick_field} = {tick} s"
+                ),
+            )
+        })
+    };
+    let n_ticks = multiple("t_end", spec.t_end)?;
+    let ticks_per_sample = multiple("sample_dt", spec.sample_dt)?;
+    let ticks_per_gain = multiple("schedule.gain_period", spec.schedule.gain_period)?;
+    let startup_ticks =
+        ((startup_time / tick).ceil() as u64).div_ceil(ticks_per_step) * ticks_per_step;
+    if n_ticks / ticks_per_sample + 1 > MAX_SAMPLES {
+        return Err(CoreError::OutOfRange {
+            field: "sample_dt".into(),
+            value: spec.sample_dt,
+            allowed: format!("at most {MAX_SAMPLES} samples over t_end"),
+        });
+    }
+    Ok(Timing {
+        tick,
+        t_end: spec.t_end,
+        n_ticks,
+        ticks_per_sample,
+        ticks_per_gain,
+        ticks_per_step,
+        startup_ticks,
+    })
+}
+
+fn validate_schedule(s: &ScheduleSpec) -> Result<()> {
+    check_positive("schedule.k_fixed", s.k_fixed)?;
+    check_positive("schedule.kp", s.kp)?;
+    check_positive("schedule.kd", s.kd)?;
+    check_finite("schedule.ke", s.ke)?;
+    if s.ke < 0.0 {
+        return Err(CoreError::OutOfRange {
+            field: "schedule.ke".into(),
+            value: s.ke,
+            allowed: ">= 0".into(),
+        });
+    }
+    Ok(())
+}
+
+/// The validated plant with its `A`, `b`, `c` as dense matrices for the design step.
+type DesignedPlant = (Plant, DMatrix<f64>, DVector<f64>, DVector<f64>);
+
+fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
+    let n = p.b.len();
+    if n == 0 || n > MAX_N {
+        return Err(CoreError::OutOfRange {
+            field: "plant.b".into(),
+            value: n as f64,
+            allowed: format!("1 to {MAX_N} states"),
+        });
+    }
+    let a = square("plant.A", &p.a, n)?;
+    let b = vector("plant.b", &p.b, n)?;
+    let c = vector("plant.c", &p.c, n)?;
+    let km = match &p.feedback {
+        Feedback::Poles(poles) => design::place_poles(&a, &b, poles)?,
+        Feedback::Gains(k) => vector("plant.km", k, n)?,
+    };
+    let channel = p.channel;
+    match channel {
+        InputChannel::Identity => {}
+        InputChannel::Lag { omega_a } => check_positive("plant.input_channel.omega_a", omega_a)?,
+        InputChannel::Gain(g) => {
+            check_finite("plant.input_channel.gain", g)?;
+            if g == 0.0 {
+                return Err(CoreError::OutOfRange {
+                    field: "plant.input_channel.gain".into(),
+                    value: g,
+                    allowed: "non-zero".into(),
+                });
+            }
+        }
+    }
+    p.nonlinearity.validate(n)?;
+    let unmodeled = match &p.unmodeled {
+        None => {
+            if p.nonlinearity.uses_z() {
+                return Err(CoreError::invalid(
+                    "plant.unmodeled",
+                    "this nonlinearity reads z, so the unmodeled block must be given",
+                ));
+            }
+            None
+        }
+        Some(u) => {
+            let block = Siso::from_tf("plant.unmodeled", &u.num, &u.den, false)?;
+            block.check_stable("plant.unmodeled")?;
+            u.drive.validate(n)?;
+            Some(Unmodeled {
+                block,
+                drive: u.drive.clone(),
+            })
+        }
+    };
+    let plant = Plant {
+        n,
+        a: to_fixed_matrix(&a),
+        b: to_fixed_vector(&b),
+        c: to_fixed_vector(&c),
+        km: to_fixed_vector(&km),
+        channel,
+        unmodeled,
+        nonlinearity: p.nonlinearity.clone(),
+    };
+    Ok((plant, a, b, c))
+}
+
+impl Model {
+    /// Validates `spec` and designs the controller (km, Am, P, kg).
+    pub fn new(spec: &ModelSpec) -> Result<Self> {
+        validate_schedule(&spec.schedule)?;
+        spec.reference.validate()?;
+        spec.reference.check_covers(spec.t_end)?;
+        for (field, v) in [("gamma1", spec.gamma1), ("gamma2", spec.gamma2)] {
+            check_finite(field, v)?;
+            if v < 0.0 {
+                return Err(CoreError::OutOfRange {
+                    field: field.into(),
+                    value: v,
+                    allowed: ">= 0".into(),
+                });
+            }
+        }
+        let (plant, a, b, c) = build_plant(&spec.plant)?;
+        let n = plant.n;
+        let km = DVector::from_column_slice(&plant.km[..n]);
+        let am = &a - &b * km.transpose();
+        design::check_hurwitz("plant", &am)?;
+        let slowest = design::eigenvalues(&am)
+            .iter()
+            .map(|p| -p.re)
+            .fold(f64::INFINITY, f64::min);
+        let timing = validate_timing(spec, slowest)?;
+
+        let l1 = &spec.l1;
+        check_positive("l1.gamma", l1.gamma)?;
+        check_positive("l1.eps", l1.eps)?;
+        check_positive("l1.theta_bound", l1.theta_bound)?;
+        check_positive("l1.sigma_bound", l1.sigma_bound)?;
+        let [wl, wu] = l1.omega_bounds;
+        check_finite("l1.omega_bounds", wl)?;
+        check_finite("l1.omega_bounds", wu)?;
+        if !(wl > 0.0) {
+            return Err(CoreError::OutOfRange {
+                field: "l1.omega_bounds".into(),
+                value: wl,
+                allowed: "0 < lower < upper (the filter gain omega*k must stay positive)".into(),
+            });
+        }
+        if !(wu > wl) {
+            return Err(CoreError::OutOfRange {
+                field: "l1.omega_bounds".into(),
+                value: wu,
+                allowed: format!("upper > lower = {wl}"),
+            });
+        }
+        let q = square("l1.Q", &l1.q, n)?;
+        if !design::is_spd(&q) {
+            return Err(CoreError::invalid(
+                "l1.Q",
+                "Q must be symmetric positive definite",
+            ));
+        }
+        let p = design::lyapunov(&am, &q)?;
+        let kg = design::feedforward_gain(&am, &b, &c)?;
+        let pb = &p * &b;
+        let filter = Siso::from_tf("l1.filter", &l1.filter_num, &l1.filter_den, true)?;
+
+        let controller = L1Controller {
+            am: to_fixed_matrix(&am),
+            pb: to_fixed_vector(&pb),
+            kg,
+            gamma: l1.gamma,
+            omega_set: ProjectionSet::new(wl, wu, l1.eps),
+            theta_set: ProjectionSet::symmetric(l1.theta_bound, l1.eps),
+            sigma_set: ProjectionSet::symmetric(l1.sigma_bound, l1.eps),
+            filter,
+        };
+        let mut p_rows = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                p_rows.push(p[(i, j)]);
+            }
+        }
+        Ok(Model {
+            plant,
+            l1: controller,
+            schedule: spec.schedule.clone(),
+            reference: spec.reference.clone(),
+            timing,
+            integrator: spec.integrator,
+            sample_dt: spec.sample_dt,
+            gamma1: spec.gamma1,
+            gamma2: spec.gamma2,
+            p: p_rows,
+        })
+    }
+
+    /// Number of recorded samples over the horizon (including `t = 0`).
+    pub fn n_samples(&self) -> usize {
+        (self.timing.n_ticks / self.timing.ticks_per_sample + 1) as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_models_design() {
+        for case in 1..=3 {
+            let m = Model::new(&ModelSpec::paper(case).unwrap()).unwrap();
+            let want = if case == 3 { 7056.552049 } else { 441.552049 };
+            assert!((m.plant.km[0] - want).abs() < 1e-8);
+            assert!((m.l1.kg - want).abs() < 1e-6);
+            assert_eq!(m.n_samples(), 801);
+        }
+    }
+
+    #[test]
+    fn velocity_output_is_rejected_with_reason() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.plant.c = vec![0.0, 1.0];
+        let e = Model::new(&s).unwrap_err();
+        assert_eq!(e.field(), Some("plant.c"));
+        assert!(e.to_string().contains("zero DC gain"));
+    }
+
+    #[test]
+    fn timing_must_be_multiples() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.sample_dt = 0.010_003;
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("sample_dt"));
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.dt = -1.0;
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("dt"));
+    }
+
+    #[test]
+    fn omega_lower_bound_must_be_positive() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.l1.omega_bounds = [0.0, 10.0];
+        assert_eq!(Model::new(&s).unwrap_err().field(), Some("l1.omega_bounds"));
+    }
+}
