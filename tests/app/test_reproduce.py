@@ -65,11 +65,15 @@ def test_every_file_is_written(quick_run):
     out, stdout = quick_run
     names = ["result.json", "checkpoint.json", "metrics.csv", "metrics.md", "report.md"]
     names += [f"{stem}.{ext}" for stem in FIGURES for ext in ("png", "pdf")]
+    names += [f"analysis_case{case}.png" for case in (1, 2, 3)]
     for name in names:
         path = out / name
         assert path.is_file() and path.stat().st_size > 0, name
     assert len(FIGURES) == 10
     assert "wrote" in stdout and "report.md" in stdout
+    report = (out / "report.md").read_text(encoding="utf-8")
+    assert "## Design analysis" in report and "Verdict on the paper's stability remark" in report
+    assert "![analysis case3](analysis_case3.png)" in report
 
 
 def test_figures_decode_with_the_expected_size(quick_run):

@@ -14,11 +14,33 @@ from .result import L1Analysis, fmt, interval_text
 __all__ = ["report_section", "stability_verdict"]
 
 
+def _nominal_text(res: L1Analysis) -> str:
+    """The certified k runs at ω = 1 (the simulated plant), or ``–`` if ω = 1 is off the grid."""
+    j = np.flatnonzero(res.omega == 1.0)
+    if j.size == 0:
+        return "–"
+    mask = res.certified[:, int(j[0])]
+    runs, start = [], None
+    for i, ok in enumerate(list(mask) + [False]):
+        if ok and start is None:
+            start = i
+        elif not ok and start is not None:
+            runs.append((float(res.k[start]), float(res.k[i - 1])))
+            start = None
+    return interval_text(tuple(runs))
+
+
 def _at_k_fixed(res: L1Analysis) -> tuple[float, float, bool]:
     """λ (worst ω), TDM (smallest over ω) and whether every ω is certified, at the grid
     value nearest ``k_fixed``."""
     i = int(np.argmin(np.abs(res.k - res.k_fixed)))
     return float(res.lam[i, :].max()), float(res.tdm[i, :].min()), bool(res.certified[i, :].all())
+
+
+def _nominal_at_k_fixed(res: L1Analysis) -> bool:
+    j = np.flatnonzero(res.omega == 1.0)
+    i = int(np.argmin(np.abs(res.k - res.k_fixed)))
+    return bool(j.size and res.certified[i, int(j[0])])
 
 
 def stability_verdict(
@@ -32,10 +54,8 @@ def stability_verdict(
     failed = [c for c in model_form if c not in held]
     parts = []
     if std:
-        parts.append(
-            f"In the standard form the condition holds at k_fixed for "
-            f"{', '.join(std_ok) or 'no case'} of {', '.join(std)}."
-        )
+        which = "every case" if len(std_ok) == len(std) else ", ".join(std_ok) or "no case"
+        parts.append(f"In the standard form the condition holds at k_fixed for {which}.")
     if not failed:
         parts.append(
             "In this model's form (lag and nominal feedback inside the loop) it holds at "
@@ -46,6 +66,12 @@ def stability_verdict(
             f"In this model's form it holds at k_fixed for {', '.join(held) or 'no case'} and "
             f"**fails** for {', '.join(failed)}, so the remark is **not supported** for "
             f"{'that case' if len(failed) == 1 else 'those cases'}."
+        )
+    nominal = [c for c, r in model_form.items() if _nominal_at_k_fixed(r)]
+    if any(np.any(r.omega == 1.0) for r in model_form.values()):
+        parts.append(
+            f"At the simulated plant's ω = 1 alone it holds at k_fixed for "
+            f"{', '.join(nominal) or 'no case'}."
         )
     broken = [
         c
@@ -83,15 +109,16 @@ def report_section(
     linked, and the verdict of :func:`stability_verdict`."""
     out = [f"{heading} Design analysis (frozen-gain L1 condition and margins)", ""]
     out.append(
-        "| case | form | certified k (every ω of the grid) | λ at k_fixed | "
-        "TDM at k_fixed (s) | k_fixed certified |"
+        "| case | form | ω grid | certified k (every ω) | certified k (ω = 1) | "
+        "λ at k_fixed | TDM at k_fixed (s) | k_fixed certified |"
     )
-    out.append("|---|---|---|---|---|---|")
+    out.append("|---|---|---|---|---|---|---|---|")
     rows = [(c, r) for c, r in analyses.items()] + [(c, r) for c, r in (standard or {}).items()]
     for label, res in rows:
         lam, tdm, ok = _at_k_fixed(res)
         out.append(
-            f"| {label} | {res.form} | {interval_text(res.certified_k)} | {fmt(lam)} | "
+            f"| {label} | {res.form} | {', '.join(f'{w:g}' for w in res.omega)} | "
+            f"{interval_text(res.certified_k)} | {_nominal_text(res)} | {fmt(lam)} | "
             f"{fmt(tdm)} | {'yes' if ok else 'no'} |"
         )
     if figure_dir is not None:

@@ -7,6 +7,8 @@ Examples::
     fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
     fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 analyze --case 3 --k 0.5:25:100       # certified k range, margins
+    fuzzy-l1 analyze --case 3 --omega 1 --json --plot analysis.png
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
 
@@ -30,11 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .._analysis import analyze
+from .._jsonable import to_jsonable
 from .._native import _core
 from .._presets import PAPER_REFERENCE_PARAMS, paper_scenario
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from ..errors import FuzzyL1Error
+from ..errors import ConfigError, FuzzyL1Error
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .reproduce import reproduce
 
@@ -104,6 +108,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
 
+    _add_analyze(sub)
+
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
     ini.add_argument("--force", action="store_true", help="overwrite existing files")
@@ -126,6 +132,67 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--no-progress", action="store_true")
     add_examples(parser)
     return parser
+
+
+def _add_analyze(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    ana = sub.add_parser(
+        "analyze",
+        help="certified filter-gain range and margins of the L1 design (docs/ANALYSIS.md)",
+    )
+    _add_case(ana)
+    ana.add_argument(
+        "--k",
+        default="0.5:20:200",
+        metavar="START:STOP:COUNT",
+        help="frozen filter gains (1/s), evenly spaced; or one number (default 0.5:20:200)",
+    )
+    ana.add_argument(
+        "--omega",
+        default="ends",
+        help="'ends' (the bounds of the scenario's ω set) or a comma-separated list",
+    )
+    ana.add_argument("--form", choices=("model", "standard"), default="model")
+    ana.add_argument("--json", action="store_true", help="print the arrays and notes as JSON")
+    ana.add_argument("--plot", default=None, metavar="PNG", help="save λ and TDM against k")
+
+
+def _k_values(spec: str) -> np.ndarray:
+    parts = spec.split(":")
+    try:
+        if len(parts) == 1:
+            return np.array([float(parts[0])])
+        if len(parts) == 3:
+            return np.linspace(float(parts[0]), float(parts[1]), int(parts[2]))
+    except ValueError:
+        pass
+    raise ConfigError(f"--k: {spec!r} is not START:STOP:COUNT or a number", field="k")
+
+
+def _omega_values(spec: str) -> str | np.ndarray:
+    if spec == "ends":
+        return spec
+    try:
+        return np.array([float(v) for v in spec.split(",")])
+    except ValueError:
+        raise ConfigError(
+            f"--omega: {spec!r} is not 'ends' or a list of numbers", "omega"
+        ) from None
+
+
+def _cmd_analyze(args) -> int:
+    sc = _scenario(args)
+    res = analyze(sc, k=_k_values(args.k), omega=_omega_values(args.omega), form=args.form)
+    if args.json:
+        # Unstable points carry λ = ∞, written as JSON's non-standard Infinity.
+        print(json.dumps(to_jsonable(res), indent=1))
+    else:
+        print(res.summary())
+        for note in res.notes:
+            print(f"- {note}")
+    if args.plot:
+        res.plot().savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0
 
 
 def _scenario(args):
@@ -269,6 +336,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["analyze"] = _cmd_analyze
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -9,8 +9,11 @@ gain, and writes into ``out_dir``:
 ``checkpoint.json``         the PSO checkpoint (a rerun resumes from it)
 ``fig_*.png``, ``fig_*.pdf`` one figure per paper figure, see :data:`FIGURES`
 ``metrics.csv``/``.md``     one row per scenario × gain (:mod:`fuzzy_l1.paper_report`)
+``analysis_case{1,2,3}.png`` the design analysis of each case: λ and the delay margin
+                            against the frozen filter gain, certified range shaded
 ``report.md``               settings, tuned parameters, verdicts on the paper's claims,
-                            the table and the figures
+                            the table, the figures and the design analysis with its
+                            verdict on the paper's stability remark
 =========================== ============================================================
 
 ``quick=True`` is a tiny version for tests and CI (seconds): 6 particles × 3 generations
@@ -44,6 +47,7 @@ from .._simulation import simulate
 from .._tune.optimize import optimize
 from .._tune.result import OptimizeResult
 from . import paper_report as pr
+from .design_analysis import analyse_cases
 
 __all__ = ["reproduce", "FIGURES", "DPI"]
 
@@ -275,7 +279,9 @@ def _claims_md(verdicts) -> str:
     return "\n".join(rows)
 
 
-def _report_md(out, plan, res, tune_sc, source, warning, quick, seed, workers, rows, verdicts):
+def _report_md(
+    out, plan, res, tune_sc, source, warning, quick, seed, workers, rows, verdicts, design
+):
     parts = [
         "# Reproduction of Hashim, El-Ferik & Abido (2015), fuzzy-gain L1 adaptive control",
         "",
@@ -310,6 +316,7 @@ def _report_md(out, plan, res, tune_sc, source, warning, quick, seed, workers, r
     ]
     for stem, caption in FIGURES.items():
         parts += [f"### {stem}", "", caption, "", f"![{stem}]({stem}.png)", ""]
+    parts += [design, ""]
     (out / "report.md").write_text("\n".join(parts), encoding="utf-8")
 
 
@@ -347,7 +354,8 @@ def reproduce(
         (stem -> ``{"png", "pdf", "size_px": (width, height)}``), ``table`` (the rows of
         ``metrics.csv``), ``verdicts`` (see :func:`fuzzy_l1.paper_report.evaluate_claims`),
         ``result`` (the OptimizeResult), ``runs`` (``(scenario, gain)`` -> SimResult, e.g.
-        ``runs["case3", "fixed"]``), ``elapsed`` (s).
+        ``runs["case3", "fixed"]``), ``analysis`` (case label -> :class:`L1Analysis` of the
+        model form), ``elapsed`` (s).
     """
     start = time.perf_counter()
     out = Path(out_dir)
@@ -376,7 +384,11 @@ def reproduce(
     verdicts = pr.evaluate_claims(rows)
 
     figures = _make_figures(out, plan, res, sims, progress)
-    _report_md(out, plan, res, tune_sc, source, warning, quick, seed, workers, rows, verdicts)
+    _say(progress, "analysing the L1 design of cases 1-3 at frozen gains")
+    design, design_files, analyses = analyse_cases(out, quick=quick, workers=workers)
+    _report_md(
+        out, plan, res, tune_sc, source, warning, quick, seed, workers, rows, verdicts, design
+    )
 
     files = {"result.json": out / "result.json", "metrics.csv": out / "metrics.csv"}
     files.update({"metrics.md": out / "metrics.md", "report.md": out / "report.md"})
@@ -384,6 +396,7 @@ def reproduce(
         files["checkpoint.json"] = out / "checkpoint.json"
     for stem, f in figures.items():
         files[f"{stem}.png"], files[f"{stem}.pdf"] = f["png"], f["pdf"]
+    files.update(design_files)
     _say(progress, f"wrote {len(files)} files to {out}")
     return {
         "out_dir": out,
@@ -393,5 +406,6 @@ def reproduce(
         "verdicts": verdicts,
         "result": res,
         "runs": sims,
+        "analysis": analyses,
         "elapsed": time.perf_counter() - start,
     }

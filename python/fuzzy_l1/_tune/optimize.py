@@ -32,6 +32,7 @@ from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import PAPER_BOUNDS, paper_output_mfs
 from .._presets import paper_scenario
 from ..errors import CheckpointError, ConfigError, ShapeError
+from .certify import certified_gain_range, certified_objective
 from .checkpoint import check_fingerprint, load_checkpoint, save_checkpoint
 from .evaluate import Objective, evaluator
 from .pso import ParticleSwarm
@@ -125,6 +126,8 @@ class _Job:
     problem: str = "paper"
     box: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
     seed: int | None = None
+    certify: bool = False
+    k_range: tuple[float, float] | None = None
 
 
 def _check_consts(w0, inertia_decay, c1, c2, vmax_divisor) -> dict[str, float]:
@@ -172,6 +175,12 @@ def _set_problem(job: _Job, scenario: Any, objective: Any, bounds: Any) -> None:
         bounds = PAPER_BOUNDS if bounds is None else bounds
     job.box = check_bounds(bounds)
     job.seed = int(job.rng) if isinstance(job.rng, Integral) else None
+    if job.certify:
+        if job.problem != "paper" or job.box.shape[0] != 9:
+            raise ConfigError(
+                "certify=True needs the paper problem (9 output-MF parameters)", "certify"
+            )
+        job.k_range = certified_gain_range(job.scenario)
 
 
 def _fingerprint(job: _Job) -> dict[str, Any]:
@@ -185,7 +194,7 @@ def _fingerprint(job: _Job) -> dict[str, Any]:
         "scenario": _identity(job.scenario),
         "objective": _identity(job.objective),
         "seed": job.seed,
-    }
+    } | ({"certify": list(job.k_range)} if job.k_range is not None else {})
 
 
 def _settings(job: _Job) -> dict[str, Any]:
@@ -194,6 +203,8 @@ def _settings(job: _Job) -> dict[str, Any]:
     settings.update(
         max_stall=job.max_stall, ftol=job.ftol, max_time=job.max_time, bounds=job.box.tolist()
     )
+    if job.k_range is not None:
+        settings["certify"] = list(job.k_range)
     return settings
 
 
@@ -381,6 +392,7 @@ def optimize(
     vmax_divisor: float = 10.0,
     objective: Objective | None = None,
     chunk_size: int | None = None,
+    certify: bool = False,
 ) -> OptimizeResult:
     """Minimise a cost over a box with particle swarm optimisation.
 
@@ -431,6 +443,12 @@ def optimize(
     objective
         ``f(params (n, D)) -> costs (n,)``; replaces the simulation (and takes precedence
         over ``scenario``). Must be picklable for process-based executors.
+    certify
+        Keep the fuzzy output inside the certified filter-gain range ``[a, b]`` of the
+        scenario (frozen-gain L1 analysis at ω = 1, docs/ANALYSIS.md): a row whose
+        largest output right foot exceeds ``b`` (or smallest left foot is below ``a``) is
+        not simulated and costs ``3e12·(1 + excess)``. Warns when ``k_fixed`` is outside
+        ``[a, b]``; the range is recorded as ``settings["certify"]``. Paper problem only.
     chunk_size
         Rows per evaluation call. Default: the whole population locally; with an
         executor ``ceil(N / (2 * workers_of_executor))``, or 25 if that is unknown.
@@ -470,6 +488,7 @@ def optimize(
         resume=resume,
         rng=rng,
         progress=progress,
+        certify=bool(certify),
     )
     _check_hooks(callback, executor, resume, checkpoint, rng)
     job.checkpoint = None if checkpoint is None else Path(checkpoint)
@@ -479,5 +498,7 @@ def optimize(
     evaluate = evaluator(
         job.scenario, job.objective, job.workers, job.executor, job.chunk_size, job.n_particles
     )
+    if job.k_range is not None:
+        evaluate = certified_objective(evaluate, job.k_range)
     status = _loop(job, run, evaluate, fingerprint, settings)
     return _result(job, run, status, settings)
