@@ -41,4 +41,3 @@ class MathExtension(Extension):
 def on_config(config):
     config.markdown_extensions.append(MathExtension())
     return config
-

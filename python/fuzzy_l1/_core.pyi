@@ -122,6 +122,8 @@ class PlantSpec(TypedDict):
     input_channel: InputChannelSpec
     unmodeled: NotRequired[UnmodeledSpec | None]
     nonlinearity: SignalSpec
+    #: Transport delay of ``u`` at the plant input (s), default 0.
+    input_delay: NotRequired[float]
 
 @type_check_only
 class L1Spec(TypedDict):

@@ -240,6 +240,24 @@ impl<'a> ClosedLoop<'a> {
         self.fast_rhs(s, &s[..self.layout.n], r, ds);
     }
 
+    /// The derivative of the whole loop with the plant's input `u_in` given (the delayed
+    /// `u`) instead of read from `s`; the controller side still uses its own `u_ad`.
+    #[inline]
+    pub fn eval_with_input(&self, t: f64, s: &[f64], u_in: f64, ds: &mut [f64]) {
+        let (r, _) = self.model.reference.eval(t);
+        let n = self.layout.n;
+        let c = match self.layout.ua {
+            Some(i) => s[i],
+            None => u_in + dot(&self.model.plant.km[..n], &s[..n]),
+        };
+        self.slow_rhs(t, s, c, ds);
+        self.fast_rhs(s, &s[..n], r, ds);
+        if let (Some(i), InputChannel::Lag { omega_a }) = (self.layout.ua, self.model.plant.channel)
+        {
+            ds[i] = omega_a * (u_in - s[i]);
+        }
+    }
+
     /// Clamps the three estimates into their sets; returns how many moved.
     #[inline]
     pub fn clamp_estimates(&self, s: &mut [f64]) -> u32 {

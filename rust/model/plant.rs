@@ -47,6 +47,8 @@ pub struct Plant {
     pub channel: InputChannel,
     pub unmodeled: Option<Unmodeled>,
     pub nonlinearity: Nonlinearity,
+    /// Transport delay of `u` at the plant input (s); 0 for none.
+    pub input_delay: f64,
 }
 
 impl Plant {

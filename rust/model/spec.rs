@@ -35,6 +35,9 @@ pub struct PlantSpec {
     pub channel: InputChannel,
     pub unmodeled: Option<UnmodeledSpec>,
     pub nonlinearity: Nonlinearity,
+    /// Transport delay `τ ≥ 0` (s) of the input `u` before the input channel: the plant
+    /// receives `W{u(t − τ)}`, with `u = 0` before `t = 0` (docs/MODEL.md §1).
+    pub input_delay: f64,
 }
 
 /// L1 settings (docs/MODEL.md §2). `q` is `n × n` row-major; the filter `D(s)` as coefficient lists.
@@ -120,6 +123,7 @@ impl ModelSpec {
                 channel: InputChannel::Lag { omega_a: 75.0 },
                 unmodeled,
                 nonlinearity,
+                input_delay: 0.0,
             },
             l1: L1Spec {
                 gamma: 1e6,

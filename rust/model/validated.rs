@@ -234,8 +234,35 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
         channel,
         unmodeled,
         nonlinearity: p.nonlinearity.clone(),
+        input_delay: p.input_delay,
     };
     Ok((plant, a, b, c))
+}
+
+/// `plant.input_delay`: finite and ≥ 0; a positive delay needs the RK4 integrator (the
+/// multirate scheme does not carry a delay line) and at least one step `dt`, so that every
+/// delayed value an RK4 stage reads is already in the history (docs/MODEL.md §1).
+fn check_input_delay(spec: &ModelSpec, tick: f64) -> Result<()> {
+    let tau = spec.plant.input_delay;
+    let field = "plant.input_delay";
+    check_finite(field, tau)?;
+    if tau == 0.0 {
+        return Ok(());
+    }
+    if !matches!(spec.integrator, IntegratorSpec::Rk4) {
+        return Err(CoreError::invalid(
+            field,
+            "a delay > 0 needs integrator kind = rk4 (the multirate scheme has no delay line)",
+        ));
+    }
+    if !(tau >= tick) {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: tau,
+            allowed: format!("0, or at least the integration step dt = {tick} s"),
+        });
+    }
+    Ok(())
 }
 
 impl Model {
@@ -264,6 +291,7 @@ impl Model {
             .map(|p| -p.re)
             .fold(f64::INFINITY, f64::min);
         let timing = validate_timing(spec, slowest)?;
+        check_input_delay(spec, timing.tick)?;
 
         let l1 = &spec.l1;
         check_positive("l1.gamma", l1.gamma)?;

@@ -202,6 +202,10 @@ fn plant(s: &Section<'_>) -> Result<PlantSpec> {
         channel: channel(&s.section("input_channel")?)?,
         unmodeled,
         nonlinearity: nonlinearity(&s.section("nonlinearity")?)?,
+        input_delay: match s.optional("input_delay") {
+            None => 0.0,
+            Some(_) => s.f64("input_delay")?,
+        },
     })
 }
 

@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::score::{divergence_penalty, Metrics, Scorer};
 use crate::error::{CoreError, Result};
 use crate::integrate::closed_loop::{ClosedLoop, State, MAX_STATE};
+use crate::integrate::delay::{DelayLine, DelayedLoop};
 use crate::integrate::multirate::{MacroStep, Multirate};
 use crate::integrate::Rk4;
 use crate::model::schedule::{GainSchedule, Scheduler};
@@ -77,6 +78,8 @@ pub struct SimOutcome {
 /// The integrator of one run.
 enum Stepper {
     Rk4(Box<Rk4<MAX_STATE>>),
+    /// RK4 with the plant's input read from a delay line (`plant.input_delay > 0`).
+    Rk4Delayed(Box<Rk4<MAX_STATE>>, Box<DelayLine>),
     Multirate(Box<Multirate>, MultirateSettings),
 }
 
@@ -99,6 +102,10 @@ pub fn simulate(
     let mut cl = ClosedLoop::new(model, model.schedule.k_fixed);
     let mut s: State = cl.initial_state();
     let mut stepper = match model.integrator {
+        IntegratorSpec::Rk4 if model.plant.input_delay > 0.0 => Stepper::Rk4Delayed(
+            Box::default(),
+            Box::new(DelayLine::new(model.plant.input_delay, tick)),
+        ),
         IntegratorSpec::Rk4 => Stepper::Rk4(Box::default()),
         IntegratorSpec::Multirate(m) => Stepper::Multirate(Box::new(Multirate::new(&cl)), m),
     };
@@ -123,8 +130,12 @@ pub fn simulate(
             // (slow) half of the right-hand side.
             let (r, dr) = model.reference.eval(t);
             let e = r - model.plant.output(&s[..n]);
+            let c = match &stepper {
+                Stepper::Rk4Delayed(_, line) => line.coupling(&cl, t, &s),
+                _ => cl.coupling(&s),
+            };
             let d = sched.gain(e, || {
-                cl.slow_rhs(t, &s, cl.coupling(&s), &mut scratch);
+                cl.slow_rhs(t, &s, c, &mut scratch);
                 dr - dot(&model.plant.c[..n], &scratch[..n])
             });
             cl.k = d.k;
@@ -167,6 +178,12 @@ pub fn simulate(
         let peak_u = match &mut stepper {
             Stepper::Rk4(rk) => {
                 rk.step(&cl, t, tick, &mut s);
+                cl.total_input(&s).abs()
+            }
+            Stepper::Rk4Delayed(rk, line) => {
+                // RK4 steps are one tick, so the history grid is the tick grid.
+                line.record(&cl, i, t, &s);
+                rk.step(&DelayedLoop { cl: &cl, line }, t, tick, &mut s);
                 cl.total_input(&s).abs()
             }
             Stepper::Multirate(mr, set) => {

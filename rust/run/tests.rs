@@ -63,3 +63,21 @@ fn flags_case3_fixed_gain_as_diverging() {
     assert!(out.diverged && t > 0.05 && t < 0.2, "t_div = {t}");
     assert!(out.metrics.cost.is_finite());
 }
+
+#[test]
+fn input_delay_is_checked() {
+    let mut spec = ModelSpec::paper(1).unwrap();
+    for (tau, what) in [
+        (-1e-3, "plant.input_delay"),
+        (f64::NAN, "plant.input_delay"),
+    ] {
+        spec.plant.input_delay = tau;
+        let err = Model::new(&spec).unwrap_err();
+        assert_eq!(err.field(), Some(what));
+    }
+    spec.plant.input_delay = 0.5 * spec.dt;
+    assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("at least"));
+    spec.plant.input_delay = 1e-3;
+    spec.integrator = settings(1.0);
+    assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("rk4"));
+}

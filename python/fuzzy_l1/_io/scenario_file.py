@@ -50,7 +50,7 @@ INTEGRATOR_FIELDS = {
         "startup_time",
     ),
 }
-PLANT_KEYS = ("A", "b", "c", "poles", "km", "nonlinearity", "nonlinearity_weights")
+PLANT_KEYS = ("A", "b", "c", "poles", "km", "nonlinearity", "nonlinearity_weights", "input_delay")
 L1_KEYS = tuple(f.name for f in dataclasses.fields(L1Settings))
 SCHEDULE_KEYS = tuple(f.name for f in dataclasses.fields(GainScheduleSettings))
 
@@ -105,6 +105,8 @@ def scenario_to_table(sc: Scenario) -> dict:
     """The scenario as nested plain tables, in file order."""
     p = sc.plant
     nl_keys = ("nonlinearity_weights",) if p.nonlinearity == "linear" else ()
+    # The delay is written only when set, so files without one stay as they were.
+    nl_keys += ("input_delay",) if p.input_delay != 0.0 else ()
     plant = _fields(p, ("A", "b", "c", "poles", "km", "nonlinearity", *nl_keys), "plant", "")
     ch = p.input_channel
     plant["input_channel"] = {
@@ -182,7 +184,10 @@ def _plant(t: Table) -> Plant:
     nl = t.string("nonlinearity")
     if t.has("nonlinearity_weights") and nl != "linear":
         t.error("nonlinearity_weights", 'used only with nonlinearity = "linear"')
-    kw: dict[str, Any] = {k: t.get(k) for k in ("A", "b", "c", "km", "nonlinearity_weights")}
+    keys = ("A", "b", "c", "km", "nonlinearity_weights")
+    kw: dict[str, Any] = {k: t.get(k) for k in keys}
+    if t.has("input_delay"):
+        kw["input_delay"] = t.get("input_delay")
     kw["nonlinearity"] = nl
     kw["poles"] = _poles(t) if t.has("poles") else None
     if not t.has("input_channel"):

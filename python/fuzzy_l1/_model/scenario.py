@@ -176,7 +176,9 @@ class Plant:
     ``"paper2"``, ``"zero"``, ``"linear"`` (then ``nonlinearity_weights`` · x), or any
     other string, read as an expression of ``x1..xn``, ``z``, ``t`` and ``u``
     (``"2*x1^2 + x2*cos(x2^2)"``); there ``u`` is the input the plant actually receives,
-    ``W{u}`` (the lag state for a lag channel).
+    ``W{u}`` (the lag state for a lag channel). ``input_delay`` τ ≥ 0 (s): a transport
+    delay of ``u`` at the plant input, ``W{u(t − τ)}`` with ``u = 0`` before ``t = 0``;
+    τ > 0 needs the RK4 integrator and τ ≥ ``dt`` (docs/MODEL.md §1).
     """
 
     A: tuple = ((0.0, 1.0), (0.0, 0.0))
@@ -188,8 +190,10 @@ class Plant:
     unmodeled: Unmodeled | None = None
     nonlinearity: str = "paper1"
     nonlinearity_weights: tuple | None = None
+    input_delay: float = 0.0
 
     def __post_init__(self) -> None:
+        _normalise_numbers(self, "plant.", ("input_delay",))
         _set(self, "A", _floats(self.A, "plant.A", 2))
         _set(self, "b", _floats(self.b, "plant.b", 1))
         _set(self, "c", _floats(self.c, "plant.c", 1))
@@ -242,6 +246,7 @@ class Plant:
             "input_channel": self.input_channel.to_core(),
             "unmodeled": None if self.unmodeled is None else self.unmodeled.to_core(),
             "nonlinearity": nl,
+            "input_delay": self.input_delay,
         }
 
 
