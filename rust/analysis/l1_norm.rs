@@ -338,15 +338,17 @@ impl Walker {
                 }
                 return Ok(());
             }
-            let z = self.z.clone();
+            let n = self.z.len();
+            let mut z = [0.0; STACK];
+            z[..n].copy_from_slice(&self.z);
             self.floor = 1e-2 * self.rtol * scale * self.alpha;
-            let refined = self.interval(&z, m, 0, None)?;
+            let refined = self.interval(&z[..n], m, 0, None)?;
             let lv = self.level(m)?;
             let tau = lv.tau;
-            let mut next = vec![0.0; z.len()];
-            mv(&lv.phi, &z, &mut next);
+            let mut next = [0.0; STACK];
+            mv(&lv.phi, &z[..n], &mut next[..n]);
             self.t += tau;
-            self.z = next;
+            self.z.copy_from_slice(&next[..n]);
             if refined {
                 m -= 1;
                 calm = 0;
@@ -418,8 +420,10 @@ impl Walker {
         let mut db = [0.0; STACK];
         mv(&self.ca, &zb[..n], &mut db);
         let p = self.c.nrows();
-        let mut own = vec![0.0; p];
-        let mut bounds = Vec::with_capacity(p);
+        // Per-output scratch on the stack: this runs once per interval, thousands of
+        // times per norm, and heap traffic was a visible share of it.
+        let mut own = [0.0; STACK];
+        let mut bounds = [(0.0, 0.0, false); STACK];
         let mut split = false;
         for i in 0..p {
             let m2 = self.c_dual[i] * a2n;
@@ -445,21 +449,24 @@ impl Walker {
             if up - lo > allowed {
                 split = true;
             }
-            bounds.push((lo, up, ha[i] * hb[i] < 0.0));
+            bounds[i] = (lo, up, ha[i] * hb[i] < 0.0);
         }
         if split && depth < MAX_DEPTH {
-            let half: Vec<f64> = match budget {
-                Some(b) => b.iter().map(|v| 0.5 * v).collect(),
-                None => own.iter().map(|v| 0.5 * (v + self.floor * tau)).collect(),
-            };
+            let mut half = [0.0; STACK];
+            for i in 0..p {
+                half[i] = match budget {
+                    Some(b) => 0.5 * b[i],
+                    None => 0.5 * (own[i] + self.floor * tau),
+                };
+            }
             let mut zm = [0.0; STACK];
             mv(&self.level(m - 1)?.phi, z, &mut zm[..n]);
-            self.interval(z, m - 1, depth + 1, Some(&half))?;
-            self.interval(&zm[..n], m - 1, depth + 1, Some(&half))?;
+            self.interval(z, m - 1, depth + 1, Some(&half[..p]))?;
+            self.interval(&zm[..n], m - 1, depth + 1, Some(&half[..p]))?;
             return Ok(true);
         }
         self.intervals += 1;
-        for (i, (lo, up, change)) in bounds.into_iter().enumerate() {
+        for (i, &(lo, up, change)) in bounds[..p].iter().enumerate() {
             self.lower[i] += lo;
             self.upper[i] += up;
             self.sign_changes += change as usize;
