@@ -26,6 +26,7 @@ nav:
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
       - Design analysis: ANALYSIS.md
+      - MATLAB, Octave and fuzzylite files: INTEROP.md
       - Reproduction of the paper: REPRODUCTION.md
       - Performance: PERFORMANCE.md
   - Gallery: gallery.md

@@ -16,6 +16,7 @@ use fuzzy_l1::{
 fn model(case: u32, t_end: f64) -> Model {
     let mut spec = ModelSpec::paper(case).expect("paper case");
     spec.t_end = t_end;
+    spec.integrator = IntegratorSpec::Rk4;
     Model::new(&spec).expect("valid model")
 }
 

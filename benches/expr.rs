@@ -11,11 +11,12 @@ use fuzzy_l1::expr::{Context, Expr};
 use fuzzy_l1::model::nonlinearity::{
     Drive, Nonlinearity, PAPER1_EXPR, PAPER2_DRIVE_EXPR, PAPER2_EXPR,
 };
-use fuzzy_l1::{simulate, GainSchedule, Model, ModelSpec};
+use fuzzy_l1::{simulate, GainSchedule, IntegratorSpec, Model, ModelSpec};
 
 fn spec(case: u32, expression: bool) -> ModelSpec {
     let mut s = ModelSpec::paper(case).expect("paper case");
     s.t_end = 1.0;
+    s.integrator = IntegratorSpec::Rk4;
     if expression {
         let src = if case == 1 { PAPER1_EXPR } else { PAPER2_EXPR };
         let f = Expr::parse(src, Context::Plant).expect("valid f");

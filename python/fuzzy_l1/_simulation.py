@@ -12,13 +12,18 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import real_array
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
 from ._native import _core
 from ._plotting import plot_response
 from .errors import ConfigError, OutOfRangeError, ShapeError
 
-__all__ = ["SimResult", "simulate", "cost_batch", "resolve_gain"]
+__all__ = ["SCHEDULE_INPUTS", "SimResult", "simulate", "cost_batch", "resolve_gain"]
+
+#: Inputs of a gain schedule's fuzzy system: the normalised ``e_n`` and ``ė_n``
+#: (docs/MODEL.md §3), in this order.
+SCHEDULE_INPUTS = 2
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,6 +37,9 @@ class SimResult:
     ``cost`` is the objective J (or the finite divergence penalty), ``metrics`` a dict of
     ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step), TV(u), k range and
     event counts.
+    ``integrator`` is the scheme the run used, ``"multirate"`` or ``"rk4"``;
+    ``integrator_note`` says why it is RK4 when the multirate scheme was asked for (its
+    fallback on shapes it is not checked on), else ``None``.
     """
 
     scenario: Scenario
@@ -52,6 +60,8 @@ class SimResult:
     metrics: dict[str, Any] = field(default_factory=dict)
     diverged: bool = False
     t_diverged: float | None = None
+    integrator: str = "rk4"
+    integrator_note: str | None = None
 
     @property
     def label(self) -> str:
@@ -73,10 +83,26 @@ class SimResult:
         return plot_response([self], **kwargs)
 
 
+def check_schedule_gain(gain: FuzzyGain, field: str = "gain") -> FuzzyGain:
+    """``gain`` if it can schedule ``k``: the schedule feeds it exactly the two signals
+    ``(e_n, ė_n)``, so a system with another number of inputs is a :class:`ShapeError`
+    (it would otherwise run as the fixed gain, no rule ever firing)."""
+    if gain.n_inputs != SCHEDULE_INPUTS:
+        raise ShapeError(
+            f"{field}: the gain schedule feeds {SCHEDULE_INPUTS} inputs (e_n, de_n) to the "
+            f"fuzzy system, which has {gain.n_inputs}",
+            field=field,
+        )
+    return gain
+
+
 def resolve_gain(gain) -> FuzzyGain | None:
-    """``None`` (fixed gain), a :class:`FuzzyGain`, or 9 paper output-MF parameters."""
-    if gain is None or isinstance(gain, FuzzyGain):
-        return gain
+    """``None`` (fixed gain), a two-input :class:`FuzzyGain`, or 9 paper output-MF
+    parameters."""
+    if gain is None:
+        return None
+    if isinstance(gain, FuzzyGain):
+        return check_schedule_gain(gain)
     if isinstance(gain, (str, bytes, dict)):
         raise ConfigError(
             "gain: expected None, a FuzzyGain or 9 output-MF parameters", field="gain"
@@ -105,6 +131,8 @@ def simulate(scenario: Scenario, gain=None) -> SimResult:
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
+        integrator=scenario.model.integrator,
+        integrator_note=scenario.model.integrator_note,
         **{k: raw[k] for k in _ARRAYS},
     )
 
@@ -137,10 +165,11 @@ def cost_batch(scenario: Scenario, params, *, workers: int | None = None) -> np.
     """Objective ``J`` of the paper FLC for every row of ``params`` (shape ``(n, 9)``),
     evaluated in parallel on ``workers`` threads (default: all cores, or
     ``RAYON_NUM_THREADS``). Returns shape ``(n,)``; diverging rows get the finite penalty
-    ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``."""
+    ``1e12 · (2 − t_div/T)``. Bit-identical for any ``workers``. The integrator used is
+    ``scenario.model.integrator`` (with ``scenario.model.integrator_note``)."""
     scenario = _check_scenario(scenario)
     workers = _check_workers(workers)
-    arr = np.asarray(params, dtype=float)
+    arr = real_array(params, "params")
     if arr.ndim != 2 or arr.shape[1] != 9:
         raise ShapeError(f"params: expected shape (n, 9), got {arr.shape}", field="params")
     return np.asarray(_core.cost_batch(scenario.model, np.ascontiguousarray(arr), workers))

@@ -1,5 +1,6 @@
 //! Membership functions and the linguistic variables built from them.
 
+use super::shapes::Shape;
 use crate::error::{check_all_finite, CoreError, Result};
 
 /// The membership function of one fuzzy term, over a real universe.
@@ -20,6 +21,8 @@ pub enum MembershipFn {
     Trapezoid { a: f64, b: f64, c: f64, d: f64 },
     /// `exp(-(x - mean)^2 / (2 sigma^2))`; needs `sigma > 0`.
     Gaussian { mean: f64, sigma: f64 },
+    /// One of the other MATLAB / fuzzylite shapes ([`Shape`]).
+    Other(Shape),
 }
 
 impl MembershipFn {
@@ -84,6 +87,7 @@ impl MembershipFn {
                     });
                 }
             }
+            MembershipFn::Other(shape) => shape.validate(field)?,
         }
         Ok(())
     }
@@ -123,13 +127,24 @@ impl MembershipFn {
                     (-0.5 * z * z).exp()
                 }
             }
+            MembershipFn::Other(shape) => {
+                if x.is_nan() {
+                    0.0
+                } else {
+                    shape.eval(x)
+                }
+            }
         }
     }
 
     /// Whether the function is piecewise linear (triangle or trapezoid), which is what
     /// makes exact defuzzification possible.
     pub fn is_piecewise_linear(&self) -> bool {
-        !matches!(self, MembershipFn::Gaussian { .. })
+        match self {
+            MembershipFn::Gaussian { .. } => false,
+            MembershipFn::Other(shape) => matches!(shape, Shape::Constant { .. }),
+            _ => true,
+        }
     }
 
     /// The breakpoints of a piecewise-linear function in ascending order, as
@@ -140,7 +155,8 @@ impl MembershipFn {
         match *self {
             MembershipFn::Triangle { l, c, h } => Some(([l, c, h, h], 3)),
             MembershipFn::Trapezoid { a, b, c, d } => Some(([a, b, c, d], 4)),
-            MembershipFn::Gaussian { .. } => None,
+            MembershipFn::Other(Shape::Constant { .. }) => Some(([0.0; 4], 0)),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => None,
         }
     }
 
@@ -151,6 +167,7 @@ impl MembershipFn {
             MembershipFn::Triangle { c, .. } => c,
             MembershipFn::Trapezoid { b, c, .. } => 0.5 * (b + c),
             MembershipFn::Gaussian { mean, .. } => mean,
+            MembershipFn::Other(shape) => shape.peak(),
         }
     }
 
@@ -160,7 +177,9 @@ impl MembershipFn {
         match *self {
             MembershipFn::Triangle { l, h, .. } => (l, h),
             MembershipFn::Trapezoid { a, d, .. } => (a, d),
-            MembershipFn::Gaussian { .. } => (f64::NEG_INFINITY, f64::INFINITY),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            }
         }
     }
 
@@ -175,11 +194,9 @@ impl MembershipFn {
                 if x <= l || x >= h {
                     (0.0, 0.0)
                 } else if x < c {
-                    let w = c - l;
-                    ((x - l) / w, 1.0 / w)
+                    side((x - l) / (c - l), c - l)
                 } else if x > c {
-                    let w = h - c;
-                    ((h - x) / w, -1.0 / w)
+                    side((h - x) / (h - c), -(h - c))
                 } else {
                     (1.0, 0.0)
                 }
@@ -188,16 +205,14 @@ impl MembershipFn {
                 if x <= a || x >= d {
                     (0.0, 0.0)
                 } else if x < b {
-                    let w = b - a;
-                    ((x - a) / w, 1.0 / w)
+                    side((x - a) / (b - a), b - a)
                 } else if x > c {
-                    let w = d - c;
-                    ((d - x) / w, -1.0 / w)
+                    side((d - x) / (d - c), -(d - c))
                 } else {
                     (1.0, 0.0)
                 }
             }
-            MembershipFn::Gaussian { .. } => (self.eval(x), 0.0),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => (self.eval(x), 0.0),
         }
     }
 
@@ -208,7 +223,7 @@ impl MembershipFn {
         let (rise, fall) = match *self {
             MembershipFn::Triangle { l, c, h } => ((l, c), (c, h)),
             MembershipFn::Trapezoid { a, b, c, d } => ((a, b), (c, d)),
-            MembershipFn::Gaussian { .. } => return ([0.0; 2], 0),
+            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => return ([0.0; 2], 0),
         };
         let mut out = [0.0; 2];
         let mut n = 0;
@@ -345,6 +360,28 @@ impl Variable {
     pub(crate) fn labels_list(&self) -> String {
         let labels: Vec<&str> = self.terms.iter().map(|(l, _)| l.as_str()).collect();
         labels.join(", ")
+    }
+}
+
+/// `(value, slope)` on a sloped side of signed run `w` (positive rising): the slope is
+/// `1/w`, unless `|w|` is so small (subnormal) that `1/w` overflows. Such a side is
+/// narrower than any piece that matters (its area is below 1e-300), so it is taken as
+/// flat at its value there, which keeps every later sum finite: the set then integrates
+/// as if the side were vertical, as it nearly is.
+#[inline]
+fn side(value: f64, w: f64) -> (f64, f64) {
+    let slope = 1.0 / w;
+    if slope.is_finite() {
+        (value, slope)
+    } else {
+        (
+            if value.is_finite() {
+                value.clamp(0.0, 1.0)
+            } else {
+                0.5
+            },
+            0.0,
+        )
     }
 }
 

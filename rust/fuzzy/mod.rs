@@ -24,14 +24,18 @@
 
 mod defuzzify;
 pub mod engine;
+pub mod logic;
 pub mod mf;
 pub mod operators;
 pub mod paper;
+mod quadrature;
 pub mod rules;
+pub mod shapes;
 #[cfg(test)]
 mod tests;
 
 pub use engine::{FuzzySystem, Workspace, DEFAULT_RESOLUTION};
+pub use logic::{Connective, OrOp, RuleLogic};
 pub use mf::{MembershipFn, Variable};
 pub use operators::{Aggregation, AndOp, Defuzzifier, Implication};
 pub use paper::{
@@ -39,3 +43,4 @@ pub use paper::{
     PAPER_BOUNDS, PAPER_PARAM_NAMES, PAPER_REFERENCE_PARAMS,
 };
 pub use rules::{rules_from_labelled_table, rules_from_table, Rule};
+pub use shapes::Shape;

@@ -79,29 +79,49 @@ pub enum Aggregation {
     Max,
     /// `min(1, sum)`.
     BoundedSum,
+    /// The plain sum of the implied sets of every rule (MATLAB's and Octave's `sum`,
+    /// fuzzylite's `UnboundedSum`); may exceed 1.
+    Sum,
+    /// Probabilistic OR `a + b - a b` of the implied sets of every rule (MATLAB's
+    /// `probor`, fuzzylite's `AlgebraicSum`).
+    ProbOr,
 }
 
 impl Aggregation {
-    /// Parses `"max"` or `"bounded_sum"` (also `"sum"`, `"bsum"`); errors name `field`.
+    /// Parses `"max"`, `"bounded_sum"` (also `"sum"`, `"bsum"`, kept for existing
+    /// configurations), `"unbounded_sum"` or `"probor"`; errors name `field`.
     pub fn from_name(field: &str, name: &str) -> Result<Self> {
         match name.to_ascii_lowercase().as_str() {
             "max" => Ok(Aggregation::Max),
             "bounded_sum" | "boundedsum" | "bsum" | "sum" => Ok(Aggregation::BoundedSum),
+            "unbounded_sum" | "unboundedsum" => Ok(Aggregation::Sum),
+            "probor" | "algebraic_sum" | "algebraicsum" => Ok(Aggregation::ProbOr),
             _ => Err(CoreError::invalid(
                 field,
-                format!("unknown aggregation '{name}', expected 'max' or 'bounded_sum'"),
+                format!(
+                    "unknown aggregation '{name}', expected 'max', 'bounded_sum', \
+                     'unbounded_sum' or 'probor'"
+                ),
             )),
         }
+    }
+
+    /// Whether the implied set of every rule is kept apart (needed when the operator
+    /// is not idempotent, so rules sharing a consequent must not be merged first).
+    pub(crate) fn per_rule(self) -> bool {
+        matches!(self, Aggregation::Sum | Aggregation::ProbOr)
     }
 }
 
 /// How the aggregated output set becomes one number.
 ///
-/// For piecewise-linear output terms `Centroid`, `Bisector` and `MeanOfMaximum` are exact.
-/// With an active Gaussian term the set is sampled on `resolution` points (`n`, bumped to
-/// the next odd number): `Centroid` uses composite Simpson's rule on that grid (error
-/// `O(h^2)` where the set has kinks, `O(h^4)` where it is smooth, `h = (hi-lo)/(n-1)`);
-/// `Bisector` and `MeanOfMaximum` use the piecewise-linear interpolant of the samples.
+/// For piecewise-linear output sets (under max, sum or bounded-sum aggregation) every
+/// method is exact. Otherwise (smooth shapes, probor aggregation) `Centroid` integrates
+/// by adaptive Simpson quadrature started on the `resolution`-point grid (`n`, bumped to
+/// the next odd number), to an absolute error of about `1e-12 (hi - lo)` in the area
+/// (see `quadrature.rs` for the bound and its conditions); `Bisector` and the maximum
+/// methods use the piecewise-linear interpolant of the samples on that grid (error up to
+/// `h = (hi - lo) / (n - 1)`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Defuzzifier {
     /// `∫ y mu(y) dy / ∫ mu(y) dy` over the output universe.
@@ -116,6 +136,10 @@ pub enum Defuzzifier {
     /// centre of the consequent's maximum (clamped to the universe). Ignores the
     /// implication and aggregation operators.
     WeightedAverage,
+    /// The smallest `y` where `mu` attains its maximum.
+    SmallestOfMaximum,
+    /// The largest `y` where `mu` attains its maximum.
+    LargestOfMaximum,
 }
 
 impl Defuzzifier {
@@ -127,11 +151,13 @@ impl Defuzzifier {
             "bisector" => Ok(Defuzzifier::Bisector),
             "mom" | "mean_of_maximum" | "meanofmaximum" => Ok(Defuzzifier::MeanOfMaximum),
             "weighted_average" | "weightedaverage" | "wtaver" => Ok(Defuzzifier::WeightedAverage),
+            "som" | "smallest_of_maximum" => Ok(Defuzzifier::SmallestOfMaximum),
+            "lom" | "largest_of_maximum" => Ok(Defuzzifier::LargestOfMaximum),
             _ => Err(CoreError::invalid(
                 field,
                 format!(
-                    "unknown defuzzifier '{name}', expected 'centroid', 'bisector', 'mom' or \
-                     'weighted_average'"
+                    "unknown defuzzifier '{name}', expected 'centroid', 'bisector', 'mom', \
+                     'som', 'lom' or 'weighted_average'"
                 ),
             )),
         }
@@ -178,7 +204,7 @@ mod tests {
             Defuzzifier::WeightedAverage
         );
         assert_eq!(
-            Defuzzifier::from_name("f", "lom").unwrap_err().field(),
+            Defuzzifier::from_name("f", "median").unwrap_err().field(),
             Some("f")
         );
         assert_eq!(Defuzzifier::default(), Defuzzifier::Centroid);

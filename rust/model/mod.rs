@@ -1,11 +1,13 @@
 //! The model layer: what one experiment is, as plain data ([`spec`]) and validated and
 //! designed ([`validated`]), with the pieces it is built from: the plant ([`plant`],
 //! [`nonlinearity`]), the reference ([`reference`](mod@reference)), the L1 controller
-//! ([`l1`]), the gain schedule ([`schedule`]) and the integrator settings ([`integrator`]).
+//! ([`l1`]), the gain schedule ([`schedule`]), the integrator settings ([`integrator`])
+//! and where the multirate scheme is checked accurate ([`coverage`]).
 //!
 //! This file only declares and re-exports; files inside `model/` name each other by their
 //! own paths (`super::spec::…`), so the re-exports below are for users of the layer.
 
+pub mod coverage;
 pub mod integrator;
 pub mod l1;
 pub mod nonlinearity;
@@ -17,4 +19,4 @@ pub mod validated;
 
 pub use integrator::{IntegratorSpec, MultirateSettings, STARTUP_DECAYS};
 pub use spec::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
-pub use validated::{Model, Timing, MAX_SAMPLES};
+pub use validated::{Model, Timing, MAX_SAMPLES, MAX_TICKS};

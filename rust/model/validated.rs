@@ -5,6 +5,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::coverage::{self, Shape};
 use super::integrator::{validate_multirate, IntegratorSpec, STARTUP_DECAYS};
 use super::l1::L1Controller;
 use super::plant::{InputChannel, Plant, Unmodeled};
@@ -42,7 +43,12 @@ pub struct Model {
     pub schedule: ScheduleSpec,
     pub reference: Reference,
     pub timing: Timing,
+    /// The integrator the runs use: the one asked for, or RK4 at `dt` when the multirate
+    /// scheme was asked for with `fallback` on a shape it is not shown accurate on.
     pub integrator: IntegratorSpec,
+    /// Why the model runs RK4 although the multirate scheme was asked for (`None` when it
+    /// runs what was asked for).
+    pub integrator_note: Option<String>,
     pub sample_dt: f64,
     pub gamma1: f64,
     pub gamma2: f64,
@@ -52,6 +58,11 @@ pub struct Model {
 
 /// Largest number of recorded samples a single simulation may ask for.
 pub const MAX_SAMPLES: u64 = 50_000_000;
+
+/// Most ticks of the time grid over `t_end` (2³¹ ≈ 2.1e9). The paper's cases use 8e4; at
+/// the limit one RK4 run of a second-order loop takes a few minutes, and every tick
+/// counter stays far from `u64` overflow (and exact in `f64`), whatever `dt`.
+pub const MAX_TICKS: u64 = 1 << 31;
 
 fn square(field: &str, v: &[f64], n: usize) -> Result<DMatrix<f64>> {
     if v.len() != n * n {
@@ -77,9 +88,17 @@ fn vector(field: &str, v: &[f64], n: usize) -> Result<DVector<f64>> {
     Ok(DVector::from_column_slice(v))
 }
 
-/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative).
+/// `period / dt` as an integer, or an error if it is not one (to 1e-9 relative) or if it
+/// exceeds [`MAX_TICKS`] (checked before any conversion, so nothing saturates).
 fn ratio(field: &str, period: f64, dt: f64) -> Result<u64> {
     let q = period / dt;
+    if !(q <= MAX_TICKS as f64) {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: period,
+            allowed: format!("at most {MAX_TICKS} steps of {dt} s"),
+        });
+    }
     let k = q.round();
     if k < 1.0 || (q - k).abs() > 1e-9 * q.max(1.0) {
         return Err(CoreError::invalid(
@@ -110,11 +129,10 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
     check_positive("t_end", spec.t_end)?;
     check_positive("sample_dt", spec.sample_dt)?;
     check_positive("schedule.gain_period", spec.schedule.gain_period)?;
+    // dt is checked for the multirate scheme too: it is the step of its RK4 fallback.
+    check_positive("dt", spec.dt)?;
     let (tick, tick_field, ticks_per_step, startup_time) = match &spec.integrator {
-        IntegratorSpec::Rk4 => {
-            check_positive("dt", spec.dt)?;
-            (spec.dt, "dt", 1, 0.0)
-        }
+        IntegratorSpec::Rk4 => (spec.dt, "dt", 1, 0.0),
         IntegratorSpec::Multirate(m) => {
             validate_multirate(m)?;
             let per = ratio("integrator.macro_step", m.macro_step, m.startup_step)?;
@@ -122,8 +140,22 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
             (m.startup_step, "integrator.startup_step", per, ts)
         }
     };
+    // The horizon in ticks first: beyond the limit, it is the step that is too small.
+    if !(spec.t_end / tick <= MAX_TICKS as f64) {
+        return Err(CoreError::OutOfRange {
+            field: tick_field.into(),
+            value: tick,
+            allowed: format!(
+                ">= t_end / {MAX_TICKS} = {:e} s (at most {MAX_TICKS} steps over t_end)",
+                spec.t_end / MAX_TICKS as f64
+            ),
+        });
+    }
     let multiple = |field: &str, period: f64| {
-        ratio(field, period, tick).map_err(|_| {
+        ratio(field, period, tick).map_err(|e| {
+            if matches!(e, CoreError::OutOfRange { .. }) {
+                return e;
+            }
             CoreError::invalid(
                 field,
                 format!(
@@ -135,8 +167,15 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
     let n_ticks = multiple("t_end", spec.t_end)?;
     let ticks_per_sample = multiple("sample_dt", spec.sample_dt)?;
     let ticks_per_gain = multiple("schedule.gain_period", spec.schedule.gain_period)?;
-    let startup_ticks =
-        ((startup_time / tick).ceil() as u64).div_ceil(ticks_per_step) * ticks_per_step;
+    // A careful phase longer than the horizon covers the whole run: capped there, so that
+    // a huge `startup_time` can neither saturate nor overflow the tick arithmetic.
+    let wanted = (startup_time / tick).ceil();
+    let capped = if wanted < n_ticks as f64 {
+        wanted as u64
+    } else {
+        n_ticks
+    };
+    let startup_ticks = capped.div_ceil(ticks_per_step) * ticks_per_step;
     if n_ticks / ticks_per_sample + 1 > MAX_SAMPLES {
         return Err(CoreError::OutOfRange {
             field: "sample_dt".into(),
@@ -239,20 +278,29 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
     Ok((plant, a, b, c))
 }
 
-/// `plant.input_delay`: finite and ≥ 0; a positive delay needs the RK4 integrator (the
-/// multirate scheme does not carry a delay line) and at least one step `dt`, so that every
-/// delayed value an RK4 stage reads is already in the history (docs/MODEL.md §1).
-fn check_input_delay(spec: &ModelSpec, tick: f64) -> Result<()> {
-    let tau = spec.plant.input_delay;
+/// `plant.input_delay`: finite and ≥ 0; a positive delay needs the RK4 integrator the runs
+/// use (the multirate scheme does not carry a delay line; with `fallback` it hands a
+/// delayed model to RK4, see [`fallback_reason`]) and at least one step `dt`, so that
+/// every delayed value an RK4 stage reads is already in the history (docs/MODEL.md §1).
+fn check_input_delay(plant: &PlantSpec, integrator: &IntegratorSpec, tick: f64) -> Result<()> {
+    let tau = plant.input_delay;
     let field = "plant.input_delay";
     check_finite(field, tau)?;
+    if tau < 0.0 {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: tau,
+            allowed: ">= 0 (s)".into(),
+        });
+    }
     if tau == 0.0 {
         return Ok(());
     }
-    if !matches!(spec.integrator, IntegratorSpec::Rk4) {
+    if !matches!(integrator, IntegratorSpec::Rk4) {
         return Err(CoreError::invalid(
             field,
-            "a delay > 0 needs integrator kind = rk4 (the multirate scheme has no delay line)",
+            "a delay > 0 needs integrator kind = rk4, or multirate with fallback on (the \
+             multirate scheme has no delay line)",
         ));
     }
     if !(tau >= tick) {
@@ -263,6 +311,71 @@ fn check_input_delay(spec: &ModelSpec, tick: f64) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// Why a model asking for the multirate scheme (with `fallback`) runs RK4, or `None`.
+fn fallback_reason(
+    spec: &ModelSpec,
+    plant: &Plant,
+    am: &DMatrix<f64>,
+    filter: &Siso,
+) -> Option<String> {
+    let IntegratorSpec::Multirate(m) = &spec.integrator else {
+        return None;
+    };
+    if !m.fallback {
+        return None;
+    }
+    if plant.input_delay > 0.0 {
+        return Some(
+            "multirate not used: the plant input is delayed (plant.input_delay > 0), and \
+             the multirate scheme has no delay line; RK4 at dt"
+                .into(),
+        );
+    }
+    let mut poles = design::eigenvalues(am);
+    // The unmodeled block is part of the slow half too.
+    if let Some(u) = &plant.unmodeled {
+        poles.extend(u.block.poles());
+    }
+    let shape = Shape {
+        n: plant.n,
+        filter_order: filter.order(),
+        integrating_filter: filter.first_order().is_some_and(|(_, a)| a == 0.0),
+        slow_rate: Shape::fastest(&poles),
+        macro_step: m.macro_step,
+        lag_channel: matches!(plant.channel, InputChannel::Lag { .. }),
+        late_jump: spec
+            .reference
+            .jump_times()
+            .into_iter()
+            .filter(|&t| t > 0.0 && t < spec.t_end)
+            .reduce(f64::min),
+    };
+    coverage::uncovered(&shape).map(|why| format!("multirate not used: {why}; RK4 at dt"))
+}
+
+/// The integrator the runs use, the reason for a fallback, and the time grid of that
+/// integrator (`timing` is the grid of the one asked for).
+fn chosen_integrator(
+    spec: &ModelSpec,
+    plant: &Plant,
+    am: &DMatrix<f64>,
+    filter: &Siso,
+    timing: Timing,
+) -> Result<(IntegratorSpec, Option<String>, Timing)> {
+    Ok(match fallback_reason(spec, plant, am, filter) {
+        Some(reason) => {
+            let rk4 = ModelSpec {
+                integrator: IntegratorSpec::Rk4,
+                ..spec.clone()
+            };
+            // RK4's grid does not read the slowest pole.
+            let timing = validate_timing(&rk4, f64::INFINITY)?;
+            (IntegratorSpec::Rk4, Some(reason), timing)
+        }
+        None => (spec.integrator, None, timing),
+    })
 }
 
 impl Model {
@@ -291,7 +404,6 @@ impl Model {
             .map(|p| -p.re)
             .fold(f64::INFINITY, f64::min);
         let timing = validate_timing(spec, slowest)?;
-        check_input_delay(spec, timing.tick)?;
 
         let l1 = &spec.l1;
         check_positive("l1.gamma", l1.gamma)?;
@@ -326,6 +438,7 @@ impl Model {
         let kg = design::feedforward_gain(&am, &b, &c)?;
         let pb = &p * &b;
         let filter = Siso::from_tf("l1.filter", &l1.filter_num, &l1.filter_den, true)?;
+        filter.check_stable_or_integrator("l1.filter")?;
 
         let controller = L1Controller {
             am: to_fixed_matrix(&am),
@@ -337,6 +450,9 @@ impl Model {
             sigma_set: ProjectionSet::symmetric(l1.sigma_bound, l1.eps),
             filter,
         };
+        let (integrator, integrator_note, timing) =
+            chosen_integrator(spec, &plant, &am, &controller.filter, timing)?;
+        check_input_delay(&spec.plant, &integrator, timing.tick)?;
         let mut p_rows = Vec::with_capacity(n * n);
         for i in 0..n {
             for j in 0..n {
@@ -349,7 +465,8 @@ impl Model {
             schedule: spec.schedule.clone(),
             reference: spec.reference.clone(),
             timing,
-            integrator: spec.integrator,
+            integrator,
+            integrator_note,
             sample_dt: spec.sample_dt,
             gamma1: spec.gamma1,
             gamma2: spec.gamma2,

@@ -1,14 +1,15 @@
-//! The Python class `Model`: a validated, designed model, shared read-only (`Arc`) by
-//! every binding that simulates or analyses it.
+//! `fuzzy_l1._core.Model`: a validated, designed model, shared (behind an `Arc`) by the
+//! simulation and cost functions of `mod.rs` and the paper cases of `paper.rs`.
 
 use std::sync::Arc;
 
 use pyo3::prelude::*;
 
+use crate::control::design;
+use crate::model::{IntegratorSpec, Model};
+
 use super::convert;
 use super::errors::IntoPyResult;
-use crate::control::design;
-use crate::model::Model;
 
 /// A validated, designed model (immutable).
 #[pyclass(name = "Model", module = "fuzzy_l1._core", frozen)]
@@ -78,6 +79,22 @@ impl PyModel {
     #[getter]
     fn n_samples(&self) -> usize {
         self.inner.n_samples()
+    }
+
+    /// The integrator the runs use, "rk4" or "multirate": RK4 also when the multirate
+    /// scheme was asked for on a shape it is not shown accurate on (see integrator_note).
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        match self.inner.integrator {
+            IntegratorSpec::Rk4 => "rk4",
+            IntegratorSpec::Multirate(_) => "multirate",
+        }
+    }
+
+    /// Why the runs use RK4 although the multirate scheme was asked for; None otherwise.
+    #[getter]
+    fn integrator_note(&self) -> Option<String> {
+        self.inner.integrator_note.clone()
     }
 
     /// Ticks of the time grid over the horizon (RK4: steps of dt).

@@ -35,15 +35,25 @@ def test_scenario_file_roundtrip(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "tau, integrator, match",
-    [(-1e-3, "rk4", "plant.input_delay"), (float("nan"), "rk4", "plant.input_delay"),
-     (1e-6, "rk4", "at least"), (1e-3, "multirate", "rk4")],
-)  # fmt: skip
-def test_bad_delay_is_a_typed_error(tau, integrator, match):
-    sc = fuzzy_l1.paper_scenario(1, integrator=integrator)
+    "tau, match",
+    [(-1e-3, "plant.input_delay"), (float("nan"), "plant.input_delay"), (1e-6, "at least")],
+)
+def test_bad_delay_is_a_typed_error(tau, match):
+    sc = fuzzy_l1.paper_scenario(1, integrator="rk4")
     with pytest.raises(fuzzy_l1.FuzzyL1Error, match=match) as info:
         delayed(sc, tau)
     assert isinstance(info.value, ValueError)
+
+
+def test_multirate_hands_a_delayed_model_to_rk4():
+    sc = delayed(fuzzy_l1.paper_scenario(1, t_end=0.2, integrator="multirate"), 1e-3)
+    res = fuzzy_l1.simulate(sc)
+    assert res.integrator == "rk4" and "delayed" in res.integrator_note
+    strict = dataclasses.replace(
+        sc.integrator, fallback=False
+    )  # the scheme itself has no delay line
+    with pytest.raises(fuzzy_l1.FuzzyL1Error, match="rk4"):
+        dataclasses.replace(sc, integrator=strict)
 
 
 def reference_loop_dde(sc, k, tau, t):

@@ -34,6 +34,8 @@ from typing import Any
 import numpy as np
 
 from .. import _plotting as plotting
+from .._checks import is_real_number
+from .._files import check_output_dir
 from .._jsonable import to_jsonable
 from .._native import _core
 from .._presets import (
@@ -45,7 +47,8 @@ from .._presets import (
 )
 from .._simulation import simulate
 from .._tune.optimize import optimize
-from .._tune.result import OptimizeResult
+from .._tune.result import OptimizeResult, check_result_path
+from ..errors import InputFileError, OutputError
 from . import paper_report as pr
 from .design_analysis import analyse_cases
 
@@ -97,6 +100,10 @@ def _say(progress: bool, msg: str) -> None:
         print(f"[reproduce] {msg}", file=sys.stderr, flush=True)
 
 
+def _output_error(message: str) -> OutputError:
+    return OutputError(f"out_dir: {message}", "out_dir")
+
+
 def _normalised(d: Any) -> Any:
     return json.loads(json.dumps(to_jsonable(d)))
 
@@ -111,7 +118,13 @@ def _tuning_scenario_of(res, default_t_end: float):
     case = int(name[-1]) if name.startswith("paper case ") and name[-1] in "123" else 1
     integrator = stored.get("integrator", {})
     kind = integrator.get("kind", "rk4") if isinstance(integrator, dict) else "rk4"
-    sc = paper_scenario(case, t_end=float(stored.get("t_end", default_t_end)), integrator=str(kind))
+    t_end = stored.get("t_end", default_t_end)
+    if not is_real_number(t_end) or not isinstance(kind, str):
+        raise InputFileError(
+            f"result: the stored scenario's t_end {t_end!r} or integrator {kind!r} is malformed",
+            "result",
+        )
+    sc = paper_scenario(case, t_end=float(t_end), integrator=kind)
     diffs = _differences(_normalised(stored), _normalised(sc.to_dict()))
     if diffs:
         return sc, (
@@ -140,7 +153,7 @@ def _tune(out: Path, plan: _Plan, from_result, seed, workers, progress):
         _say(progress, f"loaded the tuning result {from_result} (J = {res.fun:.6g})")
         return res, sc, f"loaded from `{Path(from_result).name}`", warning
     # Tuned like optimize()'s default: the multirate integrator (J within ~1e-8 of RK4).
-    sc = paper_scenario(1, integrator="multirate")
+    sc = paper_scenario(1)
     if plan.tune_t_end != sc.t_end:
         sc = dataclasses.replace(sc, t_end=plan.tune_t_end)
     _say(progress, f"PSO: {plan.n_particles} particles x {plan.iters} generations on {sc.name}")
@@ -242,7 +255,8 @@ def _settings_md(plan, res, tune_sc, source, warning, quick, seed, workers) -> s
         f"γ2 = {tune_sc.gamma2:g}",
         "- test runs: "
         + ", ".join(f"case {c}: {t:g} s" for c, t in plan.horizons.items())
-        + " (RK4, dt = 1e-5 s; 2e-6 s for case 3); r = cos 0.5t; fixed gain k = 20",
+        + " (multirate integrator, macro step 1e-3 s; case 3: RK4, dt = 2e-6 s); "
+        "r = cos 0.5t; fixed gain k = 20",
         "- tracking windows: t ≥ t_after with t_after = 5 s for horizons ≥ 8 s, half the "
         "horizon for shorter (quick) runs",
     ]
@@ -358,8 +372,9 @@ def reproduce(
         model form), ``elapsed`` (s).
     """
     start = time.perf_counter()
-    out = Path(out_dir)
+    out = check_output_dir(out_dir, _output_error)
     out.mkdir(parents=True, exist_ok=True)
+    check_result_path(out / "result.json")  # before the PSO: never replace a stranger's file
     plan = _QUICK if quick else _FULL
 
     res, tune_sc, source, warning = _tune(out, plan, from_result, seed, workers, progress)

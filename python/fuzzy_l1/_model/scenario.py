@@ -21,7 +21,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .._checks import number
+from .._checks import is_real_number, number, real_array
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .reference import Reference
@@ -39,20 +39,24 @@ __all__ = [
 
 
 def _floats(value: Any, field_name: str, ndim: int) -> tuple:
-    """``value`` as nested tuples of floats with exactly ``ndim`` dimensions."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(
-            f"{field_name}: expected a {ndim}-D array of numbers ({exc})", field=field_name
-        ) from None
-    if arr.ndim != ndim:
-        raise ShapeError(
-            f"{field_name}: expected a {ndim}-D array, got shape {arr.shape}", field=field_name
-        )
+    """``value`` as nested tuples of floats with exactly ``ndim`` dimensions (real
+    numbers only: strings, bools and complex numbers are refused, not converted)."""
+    arr = real_array(value, field_name, ndim)
     if ndim == 1:
         return tuple(float(v) for v in arr)
     return tuple(tuple(float(v) for v in row) for row in arr)
+
+
+def _poles(value: Any) -> tuple[complex, ...]:
+    """``plant.poles`` as complex numbers; each must be a number (a string is refused)."""
+    items = list(np.atleast_1d(np.asarray(value, dtype=object)).ravel())
+    if np.ndim(value) > 1 or not all(
+        isinstance(p, (complex, np.complexfloating)) or is_real_number(p) for p in items
+    ):
+        raise ShapeError(
+            "plant.poles: expected a 1-D array of complex numbers", field="plant.poles"
+        )
+    return tuple(complex(p) for p in items)
 
 
 def _set(obj: Any, name: str, value: Any) -> None:
@@ -200,12 +204,7 @@ class Plant:
         if (self.poles is None) == (self.km is None):
             raise ConfigError("plant.poles: give exactly one of poles or km", field="plant.poles")
         if self.poles is not None:
-            try:
-                poles = tuple(complex(p) for p in np.atleast_1d(np.asarray(self.poles)))
-            except (TypeError, ValueError):
-                raise ShapeError(
-                    "plant.poles: expected a 1-D array of complex numbers", field="plant.poles"
-                ) from None
+            poles = _poles(self.poles)
             _set(self, "poles", poles)
         if self.km is not None:
             _set(self, "km", _floats(self.km, "plant.km", 1))
@@ -323,17 +322,26 @@ class GainScheduleSettings:
 class Integrator:
     """How the loop is integrated.
 
+    ``kind="multirate"`` (the default): the plant on RK4 macro steps of ``macro_step`` s,
+    the fast adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors``
+    passes; during the first ``startup_time`` s (default ``6/|Re p|``) and after a
+    reference step, macro steps of ``startup_step`` s with ``startup_ratio`` and
+    ``startup_correctors``. The plant's macro step must stay small against its fastest
+    pole: ``|p|·macro_step`` at most 0.03 (1e-3 s for poles −21, 2e-4 s for −84). Agrees
+    with RK4 at a quarter of its step to 1e-6 in J on the shapes it is checked on, at a
+    fraction of the cost (docs/PERFORMANCE.md).
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
-    ``kind="multirate"``: the plant on RK4 macro steps of ``macro_step`` s, the fast
-    adaptation loop sub-stepped by RK4 at ``h·ω_f ≈ ratio`` with ``correctors`` passes;
-    during the first ``startup_time`` s (default ``6/|Re p|``) and after a reference step,
-    macro steps of ``startup_step`` s with ``startup_ratio`` and ``startup_correctors``.
-    The plant's macro step must stay small against its fastest pole: ``|p|·macro_step``
-    about 0.02 (1e-3 s for poles −21, 2e-4 s for −84). Agrees with stiff-solver references
-    to ~1e-7 in J on the paper cases at a fraction of the cost (docs/PERFORMANCE.md).
+
+    ``fallback`` (multirate only): on a shape outside what the scheme is checked on (plant
+    order above 2, a filter other than ``c/s``, an input channel other than ``"lag"``, a
+    reference that jumps after ``t = 0``, ``|p|·macro_step`` above 0.03 for the poles of
+    ``Am`` and of the unmodeled block) the runs use RK4 at ``dt`` instead;
+    ``Scenario.model.integrator`` / ``integrator_note`` and ``SimResult.integrator`` /
+    ``integrator_note`` say so. ``fallback=False`` runs the multirate scheme regardless.
+    ``kind="rk4"`` never switches.
     """
 
-    kind: Literal["rk4", "multirate"] = "rk4"
+    kind: Literal["rk4", "multirate"] = "multirate"
     macro_step: float = 1e-3
     ratio: float = 2.7
     correctors: int = 1
@@ -341,6 +349,7 @@ class Integrator:
     startup_ratio: float = 0.25
     startup_correctors: int = 1
     startup_time: float | None = None
+    fallback: bool = True
 
     def __post_init__(self) -> None:
         if self.kind not in INTEGRATOR_KINDS:
@@ -361,6 +370,12 @@ class Integrator:
             _set(self, name, int(value))
         if self.startup_time is not None:
             _set(self, "startup_time", number(self.startup_time, "integrator.startup_time"))
+        if not isinstance(self.fallback, (bool, np.bool_)):
+            raise ConfigError(
+                f"integrator.fallback: expected true or false, got {self.fallback!r}",
+                field="integrator.fallback",
+            )
+        _set(self, "fallback", bool(self.fallback))
 
     def to_core(self) -> dict:
         return dataclasses.asdict(self)
@@ -373,7 +388,8 @@ class Scenario:
     Times in s: ``t_end`` horizon, ``dt`` integration step, ``sample_dt`` sampling period
     of the objective ``J = Σ gamma1·e² + gamma2·u²`` and of recorded trajectories. Both
     ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt`` (RK4)
-    or of ``integrator.startup_step`` (multirate).
+    or of ``integrator.startup_step`` (multirate; and of ``dt`` too where the multirate
+    scheme may fall back to RK4). ``integrator`` defaults to the multirate scheme.
     """
 
     name: str = "custom"
