@@ -27,6 +27,8 @@ nav:
       - Optimisation: OPTIMIZE.md
       - Design analysis: ANALYSIS.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
+      - Robustness and Monte Carlo: ROBUSTNESS.md
+      - Reliability and limits: RELIABILITY.md
       - Reproduction of the paper: REPRODUCTION.md
       - Performance: PERFORMANCE.md
   - Gallery: gallery.md

@@ -17,32 +17,30 @@ fn out_of_range(spec: &ModelSpec) -> String {
     }
 }
 
-/// Case 1 on RK4, whose tick is `dt` (the paper cases default to the multirate scheme).
-fn rk4_paper1() -> ModelSpec {
-    let mut s = ModelSpec::paper(1).unwrap();
-    s.integrator = IntegratorSpec::Rk4;
-    s
-}
-
 #[test]
 fn tick_count_is_bounded_before_any_conversion() {
-    let mut s = rk4_paper1();
+    // RK4 counts ticks of dt (the paper's case 1 runs the multirate scheme by default).
+    let rk4 = || ModelSpec {
+        integrator: IntegratorSpec::Rk4,
+        ..ModelSpec::paper(1).unwrap()
+    };
+    let mut s = rk4();
     s.dt = 1e-300;
     assert_eq!(out_of_range(&s), "dt");
-    let mut s = rk4_paper1();
+    let mut s = rk4();
     s.t_end = 1e9;
     assert_eq!(out_of_range(&s), "dt");
-    let mut s = rk4_paper1();
+    let mut s = rk4();
     s.sample_dt = 1e300;
     assert_eq!(out_of_range(&s), "sample_dt");
-    let mut s = rk4_paper1();
+    let mut s = ModelSpec::paper(1).unwrap();
     s.integrator = IntegratorSpec::Multirate(MultirateSettings {
         startup_step: 1e-300,
         ..MultirateSettings::default()
     });
     assert_eq!(out_of_range(&s), "integrator.macro_step");
     // Just inside the limit is accepted (and not run here).
-    let mut s = rk4_paper1();
+    let mut s = rk4();
     s.dt = 8.0 / MAX_TICKS as f64;
     s.sample_dt = 8.0 / 1024.0;
     s.schedule.gain_period = s.sample_dt;

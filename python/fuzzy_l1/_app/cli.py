@@ -9,6 +9,8 @@ Examples::
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
     fuzzy-l1 analyze --case 3 --k 0.5:25:100       # certified k range, margins
     fuzzy-l1 analyze --case 3 --omega 1 --json --plot analysis.png
+    fuzzy-l1 montecarlo --case 1 --gain fuzzy --n 1000   # over the plant's uncertainty
+    fuzzy-l1 optimize --robust --n-draws 16 --aggregate cvar:0.9
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
     fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
@@ -48,6 +50,7 @@ from .._tune.optimize import optimize
 from .._tune.result import check_result_path
 from ..errors import ConfigError, FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
+from .cli_robust import add_montecarlo, add_robust_options, cmd_montecarlo, uncertainty_of
 from .reproduce import reproduce
 
 __all__ = ["main", "build_parser"]
@@ -125,6 +128,8 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--out", type=Path, default=Path("fuzzy_l1_out"))
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
+    add_robust_options(opt)
+    add_montecarlo(sub, _add_case)
 
     _add_analyze(sub)
     _add_interop(sub, sim)
@@ -340,6 +345,12 @@ def _cmd_optimize(args) -> int:
         resume=args.resume,
         progress=not args.no_progress,
     )
+    if args.robust:
+        common.update(
+            uncertainty=uncertainty_of(args.scenario),
+            n_draws=args.n_draws,
+            aggregate=args.aggregate,
+        )
     if args.scenario is not None:
         exp = experiment_of(args)
         res = exp.optimize(**pso_overrides(args), **common)
@@ -361,6 +372,13 @@ def _cmd_optimize(args) -> int:
     print(f"\nfixed gain J = {fixed.cost:.6g}; tuned fuzzy J = {res.fun:.6g}")
     print(f"wrote {path}")
     return 0
+
+
+def _cmd_montecarlo(args) -> int:
+    sc = _scenario(args)
+    exp = experiment_of(args) if args.scenario is not None else None
+    gain = gain_of(args.gain, exp)
+    return cmd_montecarlo(args, sc, gain)
 
 
 def _cmd_reproduce(args) -> int:
@@ -411,6 +429,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers["init"] = _cmd_init
     handlers["analyze"] = _cmd_analyze
     handlers["export"] = _cmd_export
+    handlers["montecarlo"] = _cmd_montecarlo
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:
