@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import os
 from pathlib import Path
+from typing import Any
 
 from .._files import atomic_write, check_output_file, head_bytes
 from .._model.fuzzy_spec import FuzzySpec
@@ -50,7 +51,9 @@ def parts_from_text(text: str, base: str | os.PathLike[str] = ".", name: str = "
     return _from_doc(loads(text, name), name, Path(base))
 
 
-def to_table(scenario: Scenario, fuzzy: FuzzySpec | None, pso: PsoSettings | None) -> dict:
+def to_table(
+    scenario: Scenario, fuzzy: FuzzySpec | None, pso: PsoSettings | None
+) -> dict[str, Any]:
     """The document (nested dicts) of an experiment, before TOML."""
     doc = scenario_to_table(scenario)
     if fuzzy is not None:
@@ -96,7 +99,7 @@ def check_experiment_path(path: str | os.PathLike[str]) -> Path:
     return check_output_file(path, error, is_experiment_file, "fuzzy_l1 experiment file")
 
 
-def _pso_table(p: PsoSettings) -> dict:
+def _pso_table(p: PsoSettings) -> dict[str, Any]:
     d = dataclasses.asdict(p)
     if p.seed is None:
         d["seed"] = "random"  # TOML has no null; a missing seed means 0
@@ -117,7 +120,7 @@ def _pso(t: Table) -> PsoSettings:
     return PsoSettings(**kw)
 
 
-def _from_doc(doc: dict, path: str, base: Path) -> Parts:
+def _from_doc(doc: dict[str, Any], path: str, base: Path) -> Parts:
     try:
         top = Table(doc, "", path)
         scenario = scenario_from_table(top, base, extra_sections=("fuzzy", "pso", "uncertainty"))

@@ -3,11 +3,12 @@ rate of a reference expression (docs/EXPRESSIONS.md has the language)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .._checks import real_array
+from .._checks import FloatArray, real_array
 from .._limits import MAX_EVAL_POINTS
 from .._native import _core
 from ..errors import OutOfRangeError, ShapeError
@@ -18,13 +19,13 @@ __all__ = ["evaluate", "rate"]
 def evaluate(
     source: str,
     *,
-    x: Any = None,
-    z: Any = 0.0,
-    t: Any = 0.0,
-    u: Any = 0.0,
-    context: str = "plant",
+    x: ArrayLike | None = None,
+    z: ArrayLike = 0.0,
+    t: ArrayLike = 0.0,
+    u: ArrayLike = 0.0,
+    context: Literal["plant", "drive", "reference"] = "plant",
     field: str = "expr",
-) -> np.ndarray:
+) -> FloatArray:
     """Compiles ``source`` (context ``"plant"``: ``f(x, z, t, u)``, ``"drive"``:
     ``v(x, t)``, ``"reference"``: ``r(t)``) and evaluates it on the broadcast inputs.
     ``x`` has shape ``(..., n)`` (``n`` = plant order; ``xi`` beyond it is an error);
@@ -50,7 +51,7 @@ def evaluate(
         )
     xb = np.ascontiguousarray(np.broadcast_to(xa, (*shape, n)).reshape(rows, n))
 
-    def col(v: np.ndarray) -> np.ndarray:
+    def col(v: FloatArray) -> FloatArray:
         return np.ascontiguousarray(np.broadcast_to(v, shape).ravel())
 
     out = _core.expr_eval(source, context, xb, col(za), col(ta), col(ua), field)

@@ -26,11 +26,12 @@ import dataclasses
 import io
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import ClassVar, NoReturn, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .._checks import number, real_array
+from .._checks import FloatArray, number, real_array
 from .._files import read_limited
 from .._limits import MAX_DATA_FILE_BYTES, MAX_NESTING
 from .._native import _core
@@ -56,7 +57,7 @@ REFERENCE_FIELDS: dict[str, tuple[str, ...]] = {
 _NUMBERS = ("amplitude", "omega", "phase", "offset", "value", "start", "period", "rise")
 
 
-def _fail(name: str, message: str, cls=ConfigError):
+def _fail(name: str, message: str, cls: type[ConfigError] = ConfigError) -> NoReturn:
     raise cls(f"reference.{name}: {message}", field=f"reference.{name}")
 
 
@@ -79,12 +80,15 @@ class Reference:
     start: float = 0.0
     period: float = 10.0
     rise: float = 0.5
-    terms: tuple = ()
+    terms: tuple[Reference, ...] = ()
     expr: str | None = None
     rate_expr: str | None = None
-    times: tuple | None = None
-    values: tuple | None = None
+    times: tuple[float, ...] | None = None
+    values: tuple[float, ...] | None = None
     interpolation: str = "pchip"
+    #: Nesting depth of the sum tree, set per instance in ``__post_init__``; declared as a
+    #: ``ClassVar`` so that it stays out of the fields (``asdict``, ``==``, the core layout).
+    _depth: ClassVar[int] = 1
 
     def __post_init__(self) -> None:
         if self.kind not in REFERENCE_KINDS:
@@ -135,24 +139,26 @@ class Reference:
         times, values = read_csv_columns(path, time_column, value_column)
         return cls(kind="sampled", times=times, values=values, interpolation=interpolation)
 
-    def to_core(self) -> dict:
+    def to_core(self) -> _core.ReferenceSpec:
         """The plain layout the core reads (every field; the core reads those of ``kind``)."""
         d = dataclasses.asdict(self)
         d["terms"] = [t.to_core() for t in self.terms]
-        return d
+        # The fields are checked above, so the dict has the layout the core expects.
+        return cast("_core.ReferenceSpec", d)
 
-    def evaluate(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
-        """``(r(t), ṙ(t))`` for an array of times (s), exactly as the simulator sees them."""
+    def evaluate(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(r(t), ṙ(t))`` for times ``t`` (s, any shape), exactly as the simulator sees
+        them; both arrays have the shape of ``t``."""
         arr = np.ascontiguousarray(real_array(t, "t"))
         r, dr = _core.reference_eval(self.to_core(), arr.ravel())
         return np.asarray(r).reshape(arr.shape), np.asarray(dr).reshape(arr.shape)
 
-    def __call__(self, t: Any) -> np.ndarray:
-        """``r(t)`` for an array of times (s)."""
+    def __call__(self, t: ArrayLike) -> FloatArray:
+        """``r(t)`` for times ``t`` (s, any shape), of the shape of ``t``."""
         return self.evaluate(t)[0]
 
-    def rate(self, t: Any) -> np.ndarray:
-        """``ṙ(t)`` for an array of times (s)."""
+    def rate(self, t: ArrayLike) -> FloatArray:
+        """``ṙ(t)`` for times ``t`` (s, any shape), of the shape of ``t``."""
         return self.evaluate(t)[1]
 
 

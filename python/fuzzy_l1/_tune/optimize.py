@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, check_bounds, check_int, check_real, real_array
 from .._jsonable import to_jsonable
-from .._limits import MAX_ITERS, MAX_PARTICLES
+from .._limits import MAX_ITERS, MAX_PARTICLES, MAX_WORKERS
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import PAPER_BOUNDS, paper_output_mfs
 from .._presets import paper_scenario
@@ -53,6 +53,9 @@ _MESSAGES = {
     2: "stopped by callback",
     3: "maximum time reached",
 }
+
+#: The population cost function: rows ``(N, D)`` to costs ``(N,)``.
+_Costs = Callable[[FloatArray], FloatArray]
 
 
 @dataclass
@@ -139,8 +142,8 @@ def _identity(obj: Any) -> Any:
     return to_jsonable(obj)
 
 
-def _opt_int(value: Any, field: str, minimum: int) -> int | None:
-    return None if value is None else check_int(value, field, minimum)
+def _opt_int(value: Any, field: str, minimum: int, maximum: int | None = None) -> int | None:
+    return None if value is None else check_int(value, field, minimum, maximum)
 
 
 @dataclass
@@ -170,7 +173,9 @@ class _Job:
     k_range: tuple[float, float] | None = None
 
 
-def _check_consts(w0, inertia_decay, c1, c2, vmax_divisor) -> dict[str, float]:
+def _check_consts(
+    w0: Any, inertia_decay: Any, c1: Any, c2: Any, vmax_divisor: Any
+) -> dict[str, float]:
     """The PSO constants, checked, keyed as :class:`ParticleSwarm` takes them."""
     return {
         "w0": check_real(w0, "w0", low=0.0),
@@ -183,7 +188,7 @@ def _check_consts(w0, inertia_decay, c1, c2, vmax_divisor) -> dict[str, float]:
     }
 
 
-def _check_hooks(callback, executor, resume, checkpoint, rng) -> None:
+def _check_hooks(callback: Any, executor: Any, resume: Any, checkpoint: Any, rng: Any) -> None:
     """The non-numeric arguments: callables, the executor, checkpoint and seed types."""
     if callback is not None and not callable(callback):
         raise ConfigError("callback must be callable or None", "callback")
@@ -285,7 +290,7 @@ def _stop_status(job: _Job, run: _Run, start: float) -> int | None:
     return None
 
 
-def _generation(job: _Job, run: _Run, evaluate: Callable, elapsed0: float, start: float) -> float:
+def _generation(job: _Job, run: _Run, evaluate: _Costs, elapsed0: float, start: float) -> float:
     """One generation: ask, evaluate, tell, record. Returns the wall time of this call so far."""
     swarm = run.swarm
     inertia = swarm.inertia
@@ -313,7 +318,13 @@ def _generation(job: _Job, run: _Run, evaluate: Callable, elapsed0: float, start
     return now
 
 
-def _save(job: _Job, run: _Run, fingerprint: dict, settings: dict, elapsed: float) -> None:
+def _save(
+    job: _Job,
+    run: _Run,
+    fingerprint: dict[str, Any],
+    settings: dict[str, Any],
+    elapsed: float,
+) -> None:
     """Writes the state after a generation to the checkpoint file, if there is one."""
     if job.checkpoint is None:
         return
@@ -358,7 +369,13 @@ def _notify(job: _Job, run: _Run, elapsed: float) -> bool:
     return False
 
 
-def _loop(job: _Job, run: _Run, evaluate: Callable, fingerprint: dict, settings: dict) -> int:
+def _loop(
+    job: _Job,
+    run: _Run,
+    evaluate: _Costs,
+    fingerprint: dict[str, Any],
+    settings: dict[str, Any],
+) -> int:
     """Generations until a stop condition; returns the status (see ``_MESSAGES``)."""
     from tqdm import tqdm
 
@@ -392,7 +409,7 @@ def _loop(job: _Job, run: _Run, evaluate: Callable, fingerprint: dict, settings:
     return status
 
 
-def _result(job: _Job, run: _Run, status: int, settings: dict) -> OptimizeResult:
+def _result(job: _Job, run: _Run, status: int, settings: dict[str, Any]) -> OptimizeResult:
     """The :class:`OptimizeResult` of a finished run (paper mode adds the tuned gain)."""
     swarm = run.swarm
     # At least one generation ran (fresh runs always do one; resumed ones did before).
@@ -545,7 +562,7 @@ def optimize(
     job = _Job(
         n_particles=check_int(n_particles, "n_particles", 2, MAX_PARTICLES),
         iters=check_int(iters, "iters", 1, MAX_ITERS),
-        workers=_opt_int(workers, "workers", 1),
+        workers=_opt_int(workers, "workers", 1, MAX_WORKERS),
         chunk_size=_opt_int(chunk_size, "chunk_size", 1),
         max_stall=_opt_int(max_stall, "max_stall", 1),
         ftol=check_real(ftol, "ftol", low=0.0),

@@ -29,7 +29,7 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,6 +41,9 @@ from .._limits import MAX_DATA_FILE_BYTES
 from .._model.fuzzy_gain import FuzzyGain
 from .._plotting import plot_convergence
 from ..errors import ConfigError, InputFileError, OutputError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["OptimizeResult", "check_result_path", "is_result_file"]
 
@@ -73,7 +76,7 @@ def check_result_path(path: str | os.PathLike[str]) -> Path:
     return check_output_file(path, error, is_result_file, "fuzzy_l1 result")
 
 
-class OptimizeResult(dict):
+class OptimizeResult(dict[str, Any]):
     """Outcome of an optimisation: a ``dict`` whose keys are also attributes.
 
     In paper mode (no ``objective``), ``gain`` is rebuilt from ``x`` on first access after
@@ -101,7 +104,7 @@ class OptimizeResult(dict):
         return sorted(set(super().__dir__()) | set(self.keys()))
 
     # ------------------------------------------------------------------ views
-    def plot(self, **kwargs: Any) -> Any:
+    def plot(self, **kwargs: Any) -> Figure:
         """PSO convergence figure; see :func:`fuzzy_l1.plotting.plot_convergence`."""
         return plot_convergence(self, **kwargs)
 
@@ -113,7 +116,7 @@ class OptimizeResult(dict):
             raise ConfigError(f"history has no column {key!r}; have {sorted(hist[0])}", "key")
         return np.array([h[key] for h in hist], dtype=np.float64)
 
-    def _rebuild_gain(self) -> Any:
+    def _rebuild_gain(self) -> FuzzyGain:
         return FuzzyGain.paper(np.asarray(self["x"], dtype=np.float64))
 
     # ------------------------------------------------------------------ JSON
