@@ -25,6 +25,7 @@ nav:
       - Expressions: EXPRESSIONS.md
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
+      - Design analysis: ANALYSIS.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
       - Robustness and Monte Carlo: ROBUSTNESS.md
       - Reliability and limits: RELIABILITY.md

@@ -20,7 +20,8 @@
 
 // Layers, lowest first; a module uses only its own layer or lower ones (checked by
 // `layer_rules`): L0 `error`, `num`; L1 `expr`, `fuzzy`, `control`; L2 `model`;
-// L3 `integrate`; L4 `run`; L5 `py`.
+// L3 `integrate`, `analysis`; L4 `run`; L5 `py`.
+pub mod analysis;
 pub mod control;
 pub mod error;
 pub mod expr;

@@ -11,6 +11,7 @@ optimisation. The simulation core is Rust; this package is the Python front.
 >>> res = fuzzy_l1.simulate(sc, fuzzy_l1.PAPER_REFERENCE_PARAMS)   # fuzzy gain
 """
 
+from ._analysis import L1Analysis, analyze, delay_margin, l1_norm
 from ._core import __version__
 from ._experiment import Experiment, load_experiment
 from ._model.fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
@@ -80,6 +81,7 @@ __all__ = [
     "Fixed",
     "GainScheduleSettings",
     "InputChannel",
+    "L1Analysis",
     "Integrator",
     "L1Settings",
     "LogUniform",
@@ -109,7 +111,10 @@ __all__ = [
     "Uniform",
     "Unmodeled",
     "Values",
+    "analyze",
     "cost_batch",
+    "delay_margin",
+    "l1_norm",
     "load_experiment",
     "monte_carlo",
     "optimize",

@@ -38,6 +38,11 @@ __all__ = [
     "PAPER_RULE_TABLE",
     "PAPER_OPERATORS",
     "KINDS",
+    "l1_norm",
+    "loop_margins",
+    "reference_loop",
+    "analysis_grid",
+    "lipschitz_slopes",
     "__version__",
 ]
 
@@ -119,6 +124,8 @@ class PlantSpec(TypedDict):
     input_channel: InputChannelSpec
     unmodeled: NotRequired[UnmodeledSpec | None]
     nonlinearity: SignalSpec
+    #: Transport delay of ``u`` at the plant input (s), default 0.
+    input_delay: NotRequired[float]
 
 @type_check_only
 class L1Spec(TypedDict):
@@ -369,3 +376,69 @@ def reference_eval(
     spec: ReferenceSpec, t: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""
+
+# ------------------------------------------------------------------- design analysis
+@type_check_only
+class L1NormInfo(TypedDict):
+    output_lower: list[float]
+    output_upper: list[float]
+    horizon: float
+    intervals: int
+    sign_changes: int
+
+@type_check_only
+class LoopMargins(TypedDict):
+    tdm: float
+    tdm_crossover: float
+    phase_margin: float
+    crossover: float
+    gain_margin_upper: float
+    gain_margin_lower: float
+    phase_crossover: float
+    stable: bool
+
+@type_check_only
+class ReferenceLoopMatrices(TypedDict):
+    a_open: list[list[float]]
+    b_open: list[float]
+    c_open: list[float]
+    a_closed: list[list[float]]
+    b_f: list[float]
+    b_r: list[float]
+    c_x: list[list[float]]
+
+def l1_norm(
+    a: NDArray[np.float64],
+    b: list[float],
+    c: NDArray[np.float64],
+    d: list[float],
+    rtol: float = ...,
+) -> tuple[float, float, float, L1NormInfo]:
+    """``(value, lower, upper, info)`` of ``‖(A, b, C, D)‖_L1``; ``a`` (n, n), ``c`` (p, n)."""
+
+def loop_margins(a: NDArray[np.float64], b: list[float], c: list[float]) -> LoopMargins:
+    """Margins of ``L = −c(sI − a)⁻¹b`` closed by unit negative feedback."""
+
+def reference_loop(
+    model: Model, k: float, omega: float = 1.0, form: str = "model"
+) -> ReferenceLoopMatrices:
+    """The reference loop of ``model`` at ``(k, omega)`` as dense matrices."""
+
+def analysis_grid(
+    model: Model,
+    ks: list[float],
+    omegas: list[float],
+    lipschitz: float,
+    form: str = "model",
+    rtol: float = ...,
+    workers: int | None = None,
+) -> dict[str, NDArray[np.float64]]:
+    """The analysis over ``ks × omegas`` (k outer): flat arrays of ``len(ks)*len(omegas)``
+    under ``hurwitz``, ``abscissa``, ``l1``, ``l1_lower``, ``l1_upper``, ``lambda``,
+    ``lambda_upper``, ``certified``, ``tdm``, ``tdm_crossover``, ``phase_margin``,
+    ``crossover``, ``gain_margin_upper``, ``gain_margin_lower``, ``sign_changes``."""
+
+def lipschitz_slopes(
+    model: Model, t: list[float], x: NDArray[np.float64], u: list[float]
+) -> NDArray[np.float64]:
+    """Local slopes ``‖∇ₓf‖₁`` at the samples ``t`` (ns,), ``x`` (ns, n), ``u`` (ns,)."""

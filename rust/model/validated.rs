@@ -273,8 +273,44 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
         channel,
         unmodeled,
         nonlinearity: p.nonlinearity.clone(),
+        input_delay: p.input_delay,
     };
     Ok((plant, a, b, c))
+}
+
+/// `plant.input_delay`: finite and ≥ 0; a positive delay needs the RK4 integrator the runs
+/// use (the multirate scheme does not carry a delay line; with `fallback` it hands a
+/// delayed model to RK4, see [`fallback_reason`]) and at least one step `dt`, so that
+/// every delayed value an RK4 stage reads is already in the history (docs/MODEL.md §1).
+fn check_input_delay(plant: &PlantSpec, integrator: &IntegratorSpec, tick: f64) -> Result<()> {
+    let tau = plant.input_delay;
+    let field = "plant.input_delay";
+    check_finite(field, tau)?;
+    if tau < 0.0 {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: tau,
+            allowed: ">= 0 (s)".into(),
+        });
+    }
+    if tau == 0.0 {
+        return Ok(());
+    }
+    if !matches!(integrator, IntegratorSpec::Rk4) {
+        return Err(CoreError::invalid(
+            field,
+            "a delay > 0 needs integrator kind = rk4, or multirate with fallback on (the \
+             multirate scheme has no delay line)",
+        ));
+    }
+    if !(tau >= tick) {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: tau,
+            allowed: format!("0, or at least the integration step dt = {tick} s"),
+        });
+    }
+    Ok(())
 }
 
 /// Why a model asking for the multirate scheme (with `fallback`) runs RK4, or `None`.
@@ -289,6 +325,13 @@ fn fallback_reason(
     };
     if !m.fallback {
         return None;
+    }
+    if plant.input_delay > 0.0 {
+        return Some(
+            "multirate not used: the plant input is delayed (plant.input_delay > 0), and \
+             the multirate scheme has no delay line; RK4 at dt"
+                .into(),
+        );
     }
     let mut poles = design::eigenvalues(am);
     // The unmodeled block is part of the slow half too.
@@ -409,6 +452,7 @@ impl Model {
         };
         let (integrator, integrator_note, timing) =
             chosen_integrator(spec, &plant, &am, &controller.filter, timing)?;
+        check_input_delay(&spec.plant, &integrator, timing.tick)?;
         let mut p_rows = Vec::with_capacity(n * n);
         for i in 0..n {
             for j in 0..n {

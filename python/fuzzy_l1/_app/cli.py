@@ -7,6 +7,8 @@ Examples::
     fuzzy-l1 simulate --case 3 --gain fuzzy --t-end 40
     fuzzy-l1 optimize                              # the paper's PSO: case 1, 150 x 100
     fuzzy-l1 optimize --particles 20 --iters 10 --seed 1 --out run1
+    fuzzy-l1 analyze --case 3 --k 0.5:25:100       # certified k range, margins
+    fuzzy-l1 analyze --case 3 --omega 1 --json --plot analysis.png
     fuzzy-l1 montecarlo --case 1 --gain fuzzy --n 1000   # over the plant's uncertainty
     fuzzy-l1 optimize --robust --n-draws 16 --aggregate cvar:0.9
     fuzzy-l1 reproduce --out paper_run             # the paper's figures, table, report
@@ -36,8 +38,10 @@ from typing import NoReturn
 
 import numpy as np
 
+from .._analysis import analyze
 from .._files import check_output_dir, check_output_file
 from .._io.experiment_file import check_experiment_path
+from .._jsonable import to_jsonable
 from .._model.fuzzy_gain import FuzzyGain
 from .._native import _core
 from .._presets import paper_scenario
@@ -128,6 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_robust_options(opt)
     add_montecarlo(sub, _add_case)
 
+    _add_analyze(sub)
     _add_interop(sub, sim)
 
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
@@ -152,6 +157,67 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--no-progress", action="store_true")
     add_examples(parser)
     return parser
+
+
+def _add_analyze(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    ana = sub.add_parser(
+        "analyze",
+        help="certified filter-gain range and margins of the L1 design (docs/ANALYSIS.md)",
+    )
+    _add_case(ana)
+    ana.add_argument(
+        "--k",
+        default="0.5:20:200",
+        metavar="START:STOP:COUNT",
+        help="frozen filter gains (1/s), evenly spaced; or one number (default 0.5:20:200)",
+    )
+    ana.add_argument(
+        "--omega",
+        default="ends",
+        help="'ends' (the bounds of the scenario's ω set) or a comma-separated list",
+    )
+    ana.add_argument("--form", choices=("model", "standard"), default="model")
+    ana.add_argument("--json", action="store_true", help="print the arrays and notes as JSON")
+    ana.add_argument("--plot", default=None, metavar="PNG", help="save λ and TDM against k")
+
+
+def _k_values(spec: str) -> np.ndarray:
+    parts = spec.split(":")
+    try:
+        if len(parts) == 1:
+            return np.array([float(parts[0])])
+        if len(parts) == 3:
+            return np.linspace(float(parts[0]), float(parts[1]), int(parts[2]))
+    except ValueError:
+        pass
+    raise ConfigError(f"--k: {spec!r} is not START:STOP:COUNT or a number", field="k")
+
+
+def _omega_values(spec: str) -> str | np.ndarray:
+    if spec == "ends":
+        return spec
+    try:
+        return np.array([float(v) for v in spec.split(",")])
+    except ValueError:
+        raise ConfigError(
+            f"--omega: {spec!r} is not 'ends' or a list of numbers", "omega"
+        ) from None
+
+
+def _cmd_analyze(args) -> int:
+    sc = _scenario(args)
+    res = analyze(sc, k=_k_values(args.k), omega=_omega_values(args.omega), form=args.form)
+    if args.json:
+        # Unstable points carry λ = ∞, written as JSON's non-standard Infinity.
+        print(json.dumps(to_jsonable(res), indent=1))
+    else:
+        print(res.summary())
+        for note in res.notes:
+            print(f"- {note}")
+    if args.plot:
+        res.plot().savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0
 
 
 def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
@@ -362,6 +428,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {"show": _cmd_show, "simulate": _cmd_simulate, "optimize": _cmd_optimize}
     handlers["reproduce"] = _cmd_reproduce
     handlers["init"] = _cmd_init
+    handlers["analyze"] = _cmd_analyze
     handlers["export"] = _cmd_export
     handlers["montecarlo"] = _cmd_montecarlo
     try:

@@ -1,0 +1,122 @@
+"""The result of a design analysis, :class:`L1Analysis`: arrays over the ``k × ω`` grid,
+the certified ranges, and its figure (matplotlib is imported only when plotting)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["L1Analysis", "interval_text", "fmt"]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+Interval = tuple[float, float]
+
+
+def interval_text(runs: tuple[Interval, ...]) -> str:
+    """``[a, b], [c, d]`` or ``none of the grid``."""
+    if not runs:
+        return "none of the grid"
+    return ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in runs)
+
+
+def fmt(v: float) -> str:
+    """A number in 4 significant digits, ``∞`` for infinity."""
+    return "∞" if math.isinf(v) else f"{v:.4g}"
+
+
+@dataclass(frozen=True)
+class L1Analysis:
+    """The analysis over the grid ``k × omega``; every 2-D array has shape
+    ``(len(k), len(omega))``.
+
+    ``l1`` and its bracket ``[l1_lower, l1_upper]`` are ``‖T_f‖_L1`` of the reference loop
+    (∞ where it is not Hurwitz); ``lam = lipschitz · l1``; ``certified`` uses the upper
+    bound, ``lipschitz · l1_upper < 1``. Margins are of the loop opened at the plant input:
+    ``tdm`` (s), ``phase_margin`` (rad), ``crossover`` (rad/s), gain margins as factors.
+    ``certified_k``: the k intervals certified for every ω of the grid (each written as a
+    closed interval of grid values); ``certified_omega[i]``: the ω interval certified at
+    ``k[i]`` (or ``None``). ``k_fixed``: the scenario's fixed gain. ``lipschitz_check``:
+    the premise sampled along a simulated trajectory (or ``None``). ``notes``: one
+    sentence per guarantee or non-guarantee.
+    """
+
+    k: FloatArray
+    omega: FloatArray
+    form: str
+    lipschitz: float
+    hurwitz: BoolArray
+    abscissa: FloatArray
+    l1: FloatArray
+    l1_lower: FloatArray
+    l1_upper: FloatArray
+    lam: FloatArray
+    lam_upper: FloatArray
+    certified: BoolArray
+    tdm: FloatArray
+    tdm_crossover: FloatArray
+    phase_margin: FloatArray
+    crossover: FloatArray
+    gain_margin_upper: FloatArray
+    gain_margin_lower: FloatArray
+    k_fixed: float = float("nan")
+    certified_k: tuple[Interval, ...] = ()
+    certified_omega: tuple[Interval | None, ...] = ()
+    lipschitz_check: dict[str, Any] | None = None
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    def k_range(self) -> Interval | None:
+        """The certified k interval that holds ``k_fixed``, else the widest one, else None."""
+        if not self.certified_k:
+            return None
+        for a, b in self.certified_k:
+            if a <= self.k_fixed <= b:
+                return (a, b)
+        return max(self.certified_k, key=lambda r: r[1] - r[0])
+
+    def plot(self, ax: Any = None) -> Any:
+        """λ and the time-delay margin against k (one line per ω), the certified k range
+        shaded; ``ax``: a pair of axes or None. Needs matplotlib; returns the figure."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            fig, (ax_l, ax_t) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.6))
+        else:
+            ax_l, ax_t = ax
+            fig = ax_l.figure
+        for j, w in enumerate(self.omega):
+            lam = np.where(np.isfinite(self.lam[:, j]), self.lam[:, j], np.nan)
+            tdm = np.where(self.tdm[:, j] > 0, self.tdm[:, j], np.nan)
+            ax_l.plot(self.k, lam, label=f"ω = {w:g}")
+            ax_t.semilogy(self.k, tdm, label=f"ω = {w:g}")
+        ax_l.axhline(1.0, color="k", lw=0.8, ls="--")
+        for a, b in self.certified_k:
+            for axis in (ax_l, ax_t):
+                axis.axvspan(a, b, color="tab:green", alpha=0.15, lw=0)
+        ax_l.set_ylabel("λ = L ‖T_f‖_L1")
+        ax_t.set_ylabel("time-delay margin (s)")
+        ax_t.set_xlabel("filter gain k (frozen)")
+        ax_l.legend(loc="best", fontsize="small")
+        ax_l.set_title(f"{self.form} form; shaded: certified at each fixed k")
+        fig.tight_layout()
+        return fig
+
+    def summary(self) -> str:
+        """A few lines of plain text: the certified ranges and the smallest margins."""
+        lines = [
+            f"form: {self.form}; L = {self.lipschitz:g}; k in [{self.k[0]:.4g}, "
+            f"{self.k[-1]:.4g}] ({self.k.size} values); "
+            f"ω = {np.array2string(self.omega, precision=4)}",
+            f"certified at each fixed k in {interval_text(self.certified_k)}",
+        ]
+        for j, w in enumerate(self.omega):
+            i = int(np.argmin(self.tdm[:, j]))
+            lines.append(
+                f"ω = {w:.4g}: λ from {fmt(self.lam[0, j])} to {fmt(self.lam[-1, j])}; "
+                f"smallest delay margin {fmt(self.tdm[i, j])} s at k = {self.k[i]:.4g}"
+            )
+        return "\n".join(lines)
