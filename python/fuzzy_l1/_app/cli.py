@@ -39,10 +39,12 @@ from typing import NoReturn
 import numpy as np
 
 from .._analysis import analyze
+from .._checks import FloatArray
 from .._files import check_output_dir, check_output_file
 from .._io.experiment_file import check_experiment_path
 from .._jsonable import to_jsonable
 from .._model.fuzzy_gain import FuzzyGain
+from .._model.scenario import Scenario
 from .._native import _core
 from .._presets import paper_scenario
 from .._simulation import simulate
@@ -181,7 +183,7 @@ def _add_analyze(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-
     ana.add_argument("--plot", default=None, metavar="PNG", help="save λ and TDM against k")
 
 
-def _k_values(spec: str) -> np.ndarray:
+def _k_values(spec: str) -> FloatArray:
     parts = spec.split(":")
     try:
         if len(parts) == 1:
@@ -193,7 +195,7 @@ def _k_values(spec: str) -> np.ndarray:
     raise ConfigError(f"--k: {spec!r} is not START:STOP:COUNT or a number", field="k")
 
 
-def _omega_values(spec: str) -> str | np.ndarray:
+def _omega_values(spec: str) -> str | FloatArray:
     if spec == "ends":
         return spec
     try:
@@ -204,7 +206,7 @@ def _omega_values(spec: str) -> str | np.ndarray:
         ) from None
 
 
-def _cmd_analyze(args) -> int:
+def _cmd_analyze(args: argparse.Namespace) -> int:
     sc = _scenario(args)
     res = analyze(sc, k=_k_values(args.k), omega=_omega_values(args.omega), form=args.form)
     if args.json:
@@ -220,7 +222,7 @@ def _cmd_analyze(args) -> int:
     return 0
 
 
-def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
+def _add_interop(sub: argparse._SubParsersAction, sim: argparse.ArgumentParser) -> None:  # type: ignore[type-arg]
     """``simulate --fis`` and the ``export`` sub-command (docs/INTEROP.md)."""
     sim.add_argument(
         "--fis",
@@ -236,7 +238,7 @@ def _add_interop(sub, sim: argparse.ArgumentParser) -> None:
     exp.add_argument("--force", action="store_true", help="overwrite an existing file")
 
 
-def _cmd_export(args) -> int:
+def _cmd_export(args: argparse.Namespace) -> int:
     """Writes the fuzzy schedule named by ``--gain`` as .fis or .fll."""
     gain = gain_of(args.gain)
     if gain is None:
@@ -246,25 +248,24 @@ def _cmd_export(args) -> int:
     return 0
 
 
-def _scenario(args):
+def _scenario(args: argparse.Namespace) -> Scenario:
     if args.scenario is not None:
         return experiment_of(args).scenario
     sc = paper_scenario(args.case, integrator=args.integrator or args.default_integrator)
-    changes = {}
-    if args.t_end is not None:
-        changes["t_end"] = args.t_end
-    if args.dt is not None:
-        changes["dt"] = args.dt
-    return dataclasses.replace(sc, **changes) if changes else sc
+    if args.t_end is None and args.dt is None:
+        return sc
+    t_end = sc.t_end if args.t_end is None else args.t_end
+    dt = sc.dt if args.dt is None else args.dt
+    return dataclasses.replace(sc, t_end=t_end, dt=dt)
 
 
-def _fmt(v) -> str:
+def _fmt(v: object) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
     return str(v)
 
 
-def _cmd_show(args) -> int:
+def _cmd_show(args: argparse.Namespace) -> int:
     sc = _scenario(args)
     d = sc.describe()
     np.set_printoptions(precision=6, suppress=False)
@@ -278,7 +279,7 @@ def _cmd_show(args) -> int:
     return 0
 
 
-def _cmd_simulate(args) -> int:
+def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.plot:
         check_output_file(args.plot, _usage("--plot"))
     sc = _scenario(args)
@@ -329,14 +330,14 @@ def _check_out(args: argparse.Namespace) -> tuple[Path, Path, Path]:
     return out, path, tuned
 
 
-def _cmd_optimize(args) -> int:
+def _cmd_optimize(args: argparse.Namespace) -> int:
     out, path, tuned = _check_out(args)
     sc = _scenario(args)
     executor = None
     if args.scheduler:
         from dask.distributed import Client
 
-        executor = Client(args.scheduler)
+        executor = Client(args.scheduler)  # type: ignore[no-untyped-call]
     # Created before the run, so that a --checkpoint inside it can be written.
     out.mkdir(parents=True, exist_ok=True)
     common = dict(
@@ -375,14 +376,14 @@ def _cmd_optimize(args) -> int:
     return 0
 
 
-def _cmd_montecarlo(args) -> int:
+def _cmd_montecarlo(args: argparse.Namespace) -> int:
     sc = _scenario(args)
     exp = experiment_of(args) if args.scenario is not None else None
     gain = gain_of(args.gain, exp)
     return cmd_montecarlo(args, sc, gain)
 
 
-def _cmd_reproduce(args) -> int:
+def _cmd_reproduce(args: argparse.Namespace) -> int:
     out = reproduce(
         args.out,
         quick=args.quick,
@@ -397,11 +398,11 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
-def _cmd_init(args) -> int:
+def _cmd_init(args: argparse.Namespace) -> int:
     return cmd_init(args)
 
 
-def _versions() -> dict:
+def _versions() -> dict[str, str]:
     """Versions that produced a result, for the record in result.json."""
     return {
         "fuzzy_l1": _core.__version__,

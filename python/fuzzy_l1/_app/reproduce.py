@@ -23,13 +23,15 @@ on a 1-s case-1 scenario, 2-s runs of cases 1 and 2 and a 0.5-s run of case 3.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import os
 import sys
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,6 +39,7 @@ from .. import _plotting as plotting
 from .._checks import is_real_number
 from .._files import check_output_dir
 from .._jsonable import to_jsonable
+from .._model.scenario import Scenario
 from .._native import _core
 from .._presets import (
     PAPER_BOUNDS,
@@ -45,12 +48,15 @@ from .._presets import (
     paper_output_mfs,
     paper_scenario,
 )
-from .._simulation import simulate
+from .._simulation import SimResult, simulate
 from .._tune.optimize import optimize
 from .._tune.result import OptimizeResult, check_result_path
 from ..errors import InputFileError, OutputError
 from . import paper_report as pr
 from .design_analysis import analyse_cases
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["reproduce", "FIGURES", "DPI"]
 
@@ -108,7 +114,7 @@ def _normalised(d: Any) -> Any:
     return json.loads(json.dumps(to_jsonable(d)))
 
 
-def _tuning_scenario_of(res, default_t_end: float):
+def _tuning_scenario_of(res: OptimizeResult, default_t_end: float) -> tuple[Scenario, str | None]:
     """The paper scenario a loaded result was tuned on (case and horizon read from its
     stored scenario), and a warning if that scenario is not a paper preset."""
     stored = res.get("scenario")
@@ -146,7 +152,14 @@ def _differences(stored: Any, preset: Any, path: str = "") -> list[str]:
     return [] if stored == preset else [path or "(root)"]
 
 
-def _tune(out: Path, plan: _Plan, from_result, seed, workers, progress):
+def _tune(
+    out: Path,
+    plan: _Plan,
+    from_result: str | os.PathLike[str] | None,
+    seed: int,
+    workers: int | None,
+    progress: bool,
+) -> tuple[OptimizeResult, Scenario, str, str | None]:
     if from_result is not None:
         res = OptimizeResult.from_json(from_result)
         sc, warning = _tuning_scenario_of(res, plan.tune_t_end)
@@ -170,14 +183,16 @@ def _tune(out: Path, plan: _Plan, from_result, seed, workers, progress):
     return res, sc, "PSO run (resumed from checkpoint.json when present)", None
 
 
-def _simulate_all(tasks, workers, progress) -> dict[tuple[str, str], Any]:
+def _simulate_all(
+    tasks: list[tuple[str, str, Scenario, Any]], workers: int | None, progress: bool
+) -> dict[tuple[str, str], SimResult]:
     """Runs ``tasks`` = ``[(scenario_key, gain_key, scenario, params)]`` on threads (the
     core releases the interpreter lock), longest first so the pool finishes together."""
     from tqdm import tqdm
 
     order = sorted(tasks, key=lambda t: -t[2].t_end / t[2].dt)
     n = workers or os.cpu_count() or 1
-    out: dict[tuple[str, str], Any] = {}
+    out: dict[tuple[str, str], SimResult] = {}
     with ThreadPoolExecutor(max_workers=n) as pool:
         futs = {pool.submit(simulate, sc, p): (s, g) for s, g, sc, p in order}
         bar = tqdm(
@@ -190,16 +205,26 @@ def _simulate_all(tasks, workers, progress) -> dict[tuple[str, str], Any]:
     return out
 
 
-def _make_figures(out: Path, plan: _Plan, res, sims, progress) -> dict[str, dict[str, Any]]:
+def _make_figures(
+    out: Path,
+    plan: _Plan,
+    res: OptimizeResult,
+    sims: dict[tuple[str, str], SimResult],
+    progress: bool,
+) -> dict[str, dict[str, Any]]:
     import matplotlib.pyplot as plt
 
     labels = ["fixed k = 20", pr.LABELS["fuzzy-tuned"]]
 
-    def pair(key):
+    def pair(key: str) -> list[SimResult]:
         return [sims[(key, "fixed")], sims[(key, "fuzzy-tuned")]]
 
+    def response(key: str, case: int, title: str, panels: tuple[str, ...]) -> Figure:
+        zoom = plan.zooms[case]
+        return plotting.plot_response(pair(key), panels, zoom=zoom, labels=labels, title=title)
+
     tuned = sims[("tuning", "fuzzy-tuned")]
-    makers = {
+    makers: dict[str, Callable[[], Figure]] = {
         "fig_input_mfs": lambda: plotting.plot_input_mfs(tuned.gain),
         "fig_output_mfs": lambda: plotting.plot_output_mfs(PAPER_REFERENCE_PARAMS, res["x"]),
         "fig_pso_convergence": lambda: plotting.plot_convergence(res),
@@ -217,12 +242,10 @@ def _make_figures(out: Path, plan: _Plan, res, sims, progress) -> dict[str, dict
         name = f"Case {case}{what[case]}, {plan.horizons[case]:g} s"
         # Case 3 also shows k: the burst in u when the schedule hands back to k = 20.
         panels = ("y", "u", "k") if case == 3 else ("y", "u")
-        makers[f"fig_{key}_response"] = lambda k=key, c=case, t=name, p=panels: (
-            plotting.plot_response(pair(k), p, zoom=plan.zooms[c], labels=labels, title=t)
-        )
+        makers[f"fig_{key}_response"] = functools.partial(response, key, case, name, panels)
         if case < 3:
-            makers[f"fig_{key}_gain_error"] = lambda k=key, c=case, t=name: plotting.plot_response(
-                pair(k), ("k", "e"), zoom=plan.zooms[c], labels=labels, title=t
+            makers[f"fig_{key}_gain_error"] = functools.partial(
+                response, key, case, name, ("k", "e")
             )
     figures = {}
     _say(progress, f"writing {len(FIGURES)} figures (PNG at {DPI} dpi, and PDF)")
@@ -239,7 +262,16 @@ def _make_figures(out: Path, plan: _Plan, res, sims, progress) -> dict[str, dict
     return figures
 
 
-def _settings_md(plan, res, tune_sc, source, warning, quick, seed, workers) -> str:
+def _settings_md(
+    plan: _Plan,
+    res: OptimizeResult,
+    tune_sc: Scenario,
+    source: str,
+    warning: str | None,
+    quick: bool,
+    seed: int,
+    workers: int | None,
+) -> str:
     s = res.get("settings", {}) or {}
     lines = [
         f"- fuzzy_l1 {_core.__version__}, {'**quick** (smoke-test sizes)' if quick else 'full'} run, "
@@ -265,7 +297,11 @@ def _settings_md(plan, res, tune_sc, source, warning, quick, seed, workers) -> s
     return "\n".join(lines)
 
 
-def _params_md(res) -> str:
+def _triangle(v: Any) -> str:
+    return "[" + ", ".join(f"{t:.4g}" for t in v) + "]"
+
+
+def _params_md(res: OptimizeResult) -> str:
     x = np.asarray(res["x"], dtype=float)
     rows = ["| parameter | lower | upper | hand-picked | PSO-tuned |", "|---|---|---|---|---|"]
     for i, name in enumerate(PAPER_PARAM_NAMES):
@@ -274,12 +310,11 @@ def _params_md(res) -> str:
     before, after = paper_output_mfs(PAPER_REFERENCE_PARAMS), paper_output_mfs(x)
     rows += ["", "| output MF | hand-picked [l, c, h] | PSO-tuned [l, c, h] |", "|---|---|---|"]
     for lab, b, a in zip(("Z", "VS", "S", "L", "VL"), before, after, strict=True):
-        fmt = lambda v: "[" + ", ".join(f"{t:.4g}" for t in v) + "]"  # noqa: E731
-        rows.append(f"| {lab} | {fmt(b)} | {fmt(a)} |")
+        rows.append(f"| {lab} | {_triangle(b)} | {_triangle(a)} |")
     return "\n".join(rows)
 
 
-def _claims_md(verdicts) -> str:
+def _claims_md(verdicts: dict[str, dict[str, Any]]) -> str:
     def esc(text: str) -> str:
         return text.replace("|", "\\|")  # "max|u|" would end a Markdown table cell
 
@@ -294,8 +329,19 @@ def _claims_md(verdicts) -> str:
 
 
 def _report_md(
-    out, plan, res, tune_sc, source, warning, quick, seed, workers, rows, verdicts, design
-):
+    out: Path,
+    plan: _Plan,
+    res: OptimizeResult,
+    tune_sc: Scenario,
+    source: str,
+    warning: str | None,
+    quick: bool,
+    seed: int,
+    workers: int | None,
+    rows: list[pr.Row],
+    verdicts: dict[str, dict[str, Any]],
+    design: str,
+) -> None:
     parts = [
         "# Reproduction of Hashim, El-Ferik & Abido (2015), fuzzy-gain L1 adaptive control",
         "",

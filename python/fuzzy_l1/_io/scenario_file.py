@@ -109,7 +109,7 @@ def _reference_table(ref: Reference, where: str = "reference") -> dict[str, Any]
 def scenario_to_table(sc: Scenario) -> dict[str, Any]:
     """The scenario as nested plain tables, in file order."""
     p = sc.plant
-    nl_keys = ("nonlinearity_weights",) if p.nonlinearity == "linear" else ()
+    nl_keys: tuple[str, ...] = ("nonlinearity_weights",) if p.nonlinearity == "linear" else ()
     # The delay is written only when set, so files without one stay as they were.
     nl_keys += ("input_delay",) if p.input_delay != 0.0 else ()
     plant = _fields(p, ("A", "b", "c", "poles", "km", "nonlinearity", *nl_keys), "plant", "")

@@ -257,7 +257,12 @@ def _fingerprint(job: _Job) -> dict[str, Any]:
 
 def _settings(job: _Job) -> dict[str, Any]:
     """The settings recorded in the result (and in each checkpoint)."""
-    settings = {"n_particles": job.n_particles, "iters": job.iters, **job.consts, "seed": job.seed}
+    settings: dict[str, Any] = {
+        "n_particles": job.n_particles,
+        "iters": job.iters,
+        **job.consts,
+        "seed": job.seed,
+    }
     settings.update(
         max_stall=job.max_stall, ftol=job.ftol, max_time=job.max_time, bounds=job.box.tolist()
     )
@@ -588,7 +593,7 @@ def optimize(
     _set_robust(job, {**robust, "aggregate": aggregate})
     fingerprint, settings = _fingerprint(job), _settings(job)
     run = _start(job, fingerprint)
-    evaluate = evaluator(
+    evaluate: Callable[[FloatArray], FloatArray] = evaluator(
         job.scenario, job.objective, job.workers, job.executor, job.chunk_size, job.n_particles
     )
     if job.k_range is not None:
