@@ -13,13 +13,14 @@ import pytest
 SCRIPT = r"""
 import sys, time, numpy as np, fuzzy_l1 as f
 from fuzzy_l1._native import _core
+# 64 draws of 40 s: several seconds of work on 2 cores, so the signal lands mid-batch.
 sc = f.paper_scenario(1, t_end=40.0)
 unc = f.Uncertainty({"reference.amplitude": f.Uniform(0.5, 1.5)})
-draws = unc.sample(sc, 8, np.random.default_rng(0))
+draws = unc.sample(sc, 64, np.random.default_rng(0))
 print("ready", flush=True)
 try:
     if sys.argv[1] == "montecarlo":
-        f.monte_carlo(sc, f.PAPER_REFERENCE_PARAMS, unc, n=8, draws=draws, workers=2)
+        f.monte_carlo(sc, f.PAPER_REFERENCE_PARAMS, unc, n=64, draws=draws, workers=2)
     else:
         params = np.tile(f.PAPER_REFERENCE_PARAMS, (4, 1))
         _core.cost_matrix([s.model for s in draws.scenarios], params, 2)
