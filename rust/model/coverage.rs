@@ -6,9 +6,12 @@
 //! shapes admitted here. Measured outside them: plant order 3 (random companion-form
 //! plants: runs that disagree with RK4 on divergence), identity and gain input channels
 //! (errors up to 4e-5), a reference jump after the start (up to 4e-5), a second-order
-//! filter (2e-6) and first-order filters with a pole, `c/(s + a)` (1.4e-6). Outside them
-//! a run asking for the multirate scheme with `fallback` set integrates with RK4 at `dt`
-//! instead, and the model says why.
+//! filter (2e-6) and first-order filters with a pole, `c/(s + a)` (1.4e-6), slow modes
+//! near `|p|·H = 0.03` (1.7e-6), lags with `ω_a·H` above 0.09 (1.2e-6) or slower than
+//! 45 rad/s, and start-up errors `|r(0)|` above 1.5 (divergence times 3–15 % off RK4's,
+//! or a divergence RK4 does not show); benches/multirate_coverage.py measures it. Outside
+//! them a run asking for the multirate scheme with `fallback` set integrates with RK4 at
+//! `dt` instead, and the model says why.
 
 use crate::control::design::Pole;
 
@@ -19,7 +22,27 @@ pub const MAX_FILTER_ORDER: usize = 1;
 /// Largest `|p| · macro_step` over the poles `p` of `Am` and of the unmodeled block: the
 /// plant predictor and corrector are RK4 steps of the slow block, accurate while its
 /// fastest mode is resolved (paper: 0.021 for poles −21 at 1 ms, 0.017 for −84 at 0.2 ms).
-pub const MAX_SLOW_RATE_STEP: f64 = 0.03;
+/// Measured (benches/multirate_coverage.py, 200 random draws): J errors of 1.5e-6 and
+/// 1.7e-6 at `|p|·H` = 0.028 and 0.026 under the earlier limit 0.03; none above 1e-6
+/// below 0.025.
+pub const MAX_SLOW_RATE_STEP: f64 = 0.025;
+/// Largest start-up tracking error `|r(0)|` (the plant starts at rest, so `e(0) = r(0)`;
+/// paper cases: 1). The start-up transient excites the fast mode in proportion to `e(0)`;
+/// measured with `e(0)` in 1.5–2.5 (benches/multirate_coverage.py): 6 of 6 draws with the
+/// paper-1 nonlinearity diverge, one of them under the multirate scheme only and the
+/// others 3–15 % away from RK4's divergence time.
+pub const MAX_START_ERROR: f64 = 1.5;
+/// Largest `ω_a · macro_step` of the lag input channel: the plant reads `ua` extrapolated
+/// quadratically over the macro step, and `ua` follows `u_ad`'s fast mode with bandwidth
+/// `ω_a` (no lag at all, `ω_a → ∞`, errs up to 4e-5). Paper: 0.075 (75 rad/s at 1 ms).
+/// Measured (benches/multirate_coverage.py, 200 draws each): J errors of 1.0e-6 and 1.2e-6
+/// at 0.104 and 0.101, and 1.04e-6 at 0.0996; the largest at most 0.09 is 9.4e-7.
+pub const MAX_LAG_RATE_STEP: f64 = 0.09;
+/// Smallest lag rate `ω_a` (rad/s). Empirical: the random draws that diverge under the
+/// multirate scheme while RK4 stays bounded have lags of 40–42 rad/s (with the paper-1
+/// nonlinearity, `ω_a/(k·c)` ≈ 2, where draws with that ratio and faster lags agree);
+/// no bound relative to `k·c` or to `|p|` separates them. Paper: 75.
+pub const MIN_LAG_RATE: f64 = 45.0;
 
 /// What the check reads of a model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +61,10 @@ pub struct Shape {
     pub lag_channel: bool,
     /// The first jump of the reference after `t = 0` within the horizon, s.
     pub late_jump: Option<f64>,
+    /// Start-up tracking error `|r(0)|` (plant at rest).
+    pub start_error: f64,
+    /// Rate `ω_a` of the lag input channel, rad/s (0 for other channels).
+    pub lag_rate: f64,
 }
 
 impl Shape {
@@ -86,6 +113,31 @@ pub fn uncovered(shape: &Shape) -> Option<String> {
                 .into(),
         );
     }
+    let lag = shape.lag_rate * shape.macro_step;
+    if !(lag <= MAX_LAG_RATE_STEP) {
+        return Some(format!(
+            "ω_a·macro_step = {:.1} rad/s · {} s = {lag:.3} is above {MAX_LAG_RATE_STEP} \
+             (the lag passes u_ad's fast mode to the plant's macro step; a macro step of at \
+             most {:.3e} s would do)",
+            shape.lag_rate,
+            shape.macro_step,
+            MAX_LAG_RATE_STEP / shape.lag_rate
+        ));
+    }
+    if shape.lag_channel && !(shape.lag_rate >= MIN_LAG_RATE) {
+        return Some(format!(
+            "the lag rate ω_a = {:.1} rad/s is below {MIN_LAG_RATE} rad/s, the slowest lag \
+             the multirate integrator is checked accurate on",
+            shape.lag_rate
+        ));
+    }
+    if !(shape.start_error <= MAX_START_ERROR) {
+        return Some(format!(
+            "the start-up error |r(0)| = {:.3} is above {MAX_START_ERROR}, the largest the \
+             multirate integrator is checked accurate on",
+            shape.start_error
+        ));
+    }
     let product = shape.slow_rate * shape.macro_step;
     if !(product <= MAX_SLOW_RATE_STEP) {
         return Some(format!(
@@ -113,6 +165,8 @@ mod tests {
             macro_step: h,
             lag_channel: true,
             late_jump: None,
+            start_error: 1.0,
+            lag_rate: 75.0,
         }
     }
 
@@ -126,7 +180,7 @@ mod tests {
     fn each_limit_gives_its_reason() {
         let fast = uncovered(&paper(-84.0, 1e-3)).expect("case 3 at 1 ms is not covered");
         assert!(
-            fast.contains("macro_step") && fast.contains("3.571e-4"),
+            fast.contains("macro_step") && fast.contains("2.976e-4"),
             "{fast}"
         );
         let order = uncovered(&Shape {
@@ -159,6 +213,27 @@ mod tests {
         })
         .unwrap();
         assert!(jump.contains("t = 2 s"), "{jump}");
+        let start = uncovered(&Shape {
+            start_error: 2.0,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(start.contains("|r(0)| = 2.000"), "{start}");
+        let lag = uncovered(&Shape {
+            lag_rate: 200.0,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(
+            lag.contains("ω_a·macro_step") && lag.contains("4.500e-4"),
+            "{lag}"
+        );
+        let slow = uncovered(&Shape {
+            lag_rate: 40.0,
+            ..paper(-21.0, 1e-3)
+        })
+        .unwrap();
+        assert!(slow.contains("ω_a = 40.0 rad/s"), "{slow}");
         let nan = Shape {
             slow_rate: f64::NAN,
             ..paper(-21.0, 1e-3)

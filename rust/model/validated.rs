@@ -308,6 +308,12 @@ fn fallback_reason(
             .into_iter()
             .filter(|&t| t > 0.0 && t < spec.t_end)
             .reduce(f64::min),
+        // The plant starts at rest, so the start-up error is r(0).
+        start_error: spec.reference.eval(0.0).0.abs(),
+        lag_rate: match plant.channel {
+            InputChannel::Lag { omega_a } => omega_a,
+            _ => 0.0,
+        },
     };
     coverage::uncovered(&shape).map(|why| format!("multirate not used: {why}; RK4 at dt"))
 }

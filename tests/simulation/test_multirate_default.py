@@ -86,15 +86,16 @@ def test_third_order_example_is_accurate_but_not_the_default():
 # ----------------------------------------------------------------------------- random
 def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.Scenario:
     """A valid scenario of the shapes the multirate scheme is the default for: plant
-    order 1 or 2 in companion form, stable poles with |p| ≤ 29, a lag input channel,
-    filters ``c/s``, built-in and expression nonlinearities, references without jumps after
-    t = 0, with or without an unmodeled block, k_fixed in [10, 30]."""
+    order 1 or 2 in companion form, stable poles with |p| ≤ 24.7 (|p|·H ≤ 0.025 at the
+    1 ms macro step), a lag input channel with 45 ≤ ω_a ≤ 90 (ω_a·H ≤ 0.09), filters ``c/s``, built-in and expression
+    nonlinearities, references without jumps after t = 0 and with |r(0)| ≤ 1.5, with or
+    without an unmodeled block, k_fixed in [10, 30]."""
     n = int(rng.integers(1, 3))
     a = np.zeros((n, n))
     a[:-1, 1:] = np.eye(n - 1)
     a[-1, :] = rng.uniform(-2, 2, n)
     b, c = np.eye(n)[-1], np.eye(n)[0]
-    re = float(rng.uniform(-28, -12))
+    re = float(rng.uniform(-24.5, -12))
     if n == 1:
         poles: tuple = (complex(re, 0),)
     else:
@@ -114,7 +115,7 @@ def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.S
             nonlinearity = "z"
         elif nl_kind == "square":
             nonlinearity += " + 0.5*z"
-    omega_a = float(rng.uniform(40, 120))
+    omega_a = float(rng.uniform(45, 90))
     chan = f.InputChannel(kind="lag", omega_a=omega_a)
     num, den = (float(rng.uniform(0.5, 2.0)),), (1.0, 0.0)
     ref_kind = str(rng.choice(["cosine", "sine", "step", "sum"]))
@@ -125,7 +126,10 @@ def random_scenario(rng: np.random.Generator, i: int, t_end: float = 1.0) -> f.S
         "step": f.Reference(kind="step", value=amp),
         "sum": f.Reference(
             kind="sum",
-            terms=(f.Reference(kind="cosine", amplitude=amp, omega=om), f.Reference(kind="step")),
+            terms=(
+                f.Reference(kind="cosine", amplitude=amp / 2, omega=om),
+                f.Reference(kind="step", value=0.5),
+            ),
         ),
     }[ref_kind]
     plant = f.Plant(
@@ -179,6 +183,18 @@ def _fallback_cases():
             dataclasses.replace(base, plant=dataclasses.replace(base.plant, input_channel=chan)),
         )
     yield "t = 0.25 s", dataclasses.replace(base, reference=f.Reference(kind="step", start=0.25))
+    big = f.Reference(kind="cosine", amplitude=2.0, omega=0.5)
+    yield "|r(0)| = 2.000", dataclasses.replace(base, reference=big)
+    slow = f.InputChannel(kind="lag", omega_a=40.0)
+    yield (
+        "ω_a = 40.0 rad/s",
+        dataclasses.replace(base, plant=dataclasses.replace(base.plant, input_channel=slow)),
+    )
+    quick = f.InputChannel(kind="lag", omega_a=150.0)
+    yield (
+        "ω_a·macro_step",
+        dataclasses.replace(base, plant=dataclasses.replace(base.plant, input_channel=quick)),
+    )
     fast = dataclasses.replace(f.paper_scenario(3, t_end=0.05), integrator=f.Integrator())
     yield "macro_step", fast
     l1 = dataclasses.replace(base.l1, filter_num=(100.0,), filter_den=(1.0, 100.0, 0.0))

@@ -322,15 +322,16 @@ class Integrator:
     passes; during the first ``startup_time`` s (default ``6/|Re p|``) and after a
     reference step, macro steps of ``startup_step`` s with ``startup_ratio`` and
     ``startup_correctors``. The plant's macro step must stay small against its fastest
-    pole: ``|p|·macro_step`` at most 0.03 (1e-3 s for poles −21, 2e-4 s for −84). Agrees
+    pole: ``|p|·macro_step`` at most 0.025 (1e-3 s for poles −21, 2e-4 s for −84). Agrees
     with RK4 at a quarter of its step to 1e-6 in J on the shapes it is checked on, at a
     fraction of the cost (docs/PERFORMANCE.md).
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
 
     ``fallback`` (multirate only): on a shape outside what the scheme is checked on (plant
     order above 2, a filter other than ``c/s``, an input channel other than ``"lag"``, a
-    reference that jumps after ``t = 0``, ``|p|·macro_step`` above 0.03 for the poles of
-    ``Am`` and of the unmodeled block) the runs use RK4 at ``dt`` instead;
+    reference that jumps after ``t = 0`` or starts with ``|r(0)|`` above 1.5,
+    ``|p|·macro_step`` above 0.025 for the poles of ``Am`` and of the unmodeled block) the
+    runs use RK4 at ``dt`` instead;
     ``Scenario.model.integrator`` / ``integrator_note`` and ``SimResult.integrator`` /
     ``integrator_note`` say so. ``fallback=False`` runs the multirate scheme regardless.
     ``kind="rk4"`` never switches.
