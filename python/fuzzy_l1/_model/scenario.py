@@ -328,7 +328,8 @@ class Integrator:
     ``kind="rk4"``: classical RK4 with the scenario's fixed step ``dt`` (the reference).
 
     ``fallback`` (multirate only): on a shape outside what the scheme is checked on (plant
-    order above 2, a filter other than ``c/s``, an input channel other than ``"lag"``, a
+    order above 2, a filter other than ``c/s``, an input channel other than ``"lag"`` or a
+    lag with ``omega_a`` below 45 rad/s or ``omega_a·macro_step`` above 0.09, a
     reference that jumps after ``t = 0`` or starts with ``|r(0)|`` above 1.5,
     ``|p|·macro_step`` above 0.025 for the poles of ``Am`` and of the unmodeled block) the
     runs use RK4 at ``dt`` instead;
