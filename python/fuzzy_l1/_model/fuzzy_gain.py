@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, check_int, number, real_array
 from .._interop import read_fis, read_fll, write_fis, write_fll
-from .._interop._describe import Description
+from .._interop._describe import PARAM_COUNT, Description
 from .._interop.convert import compile_from_file, gain_description, gain_from_description
 from .._limits import MAX_EVAL_POINTS, MAX_SURFACE_N
 from .._native import _core
@@ -32,23 +32,9 @@ from .paper import (
 
 __all__ = ["Term", "FuzzyVariable", "FuzzyRule", "FuzzyGain", "table_rules"]
 
-#: Parameters per term kind; the kinds are the core's (a test checks the two agree). After
-#: the piecewise-linear three come the other MATLAB shapes, by their MATLAB names and
-#: parameter order.
-_PARAMS = {
-    "triangle": 3,
-    "trapezoid": 4,
-    "gaussian": 2,
-    "gauss2mf": 4,
-    "gbellmf": 3,
-    "sigmf": 2,
-    "dsigmf": 4,
-    "psigmf": 4,
-    "smf": 2,
-    "zmf": 2,
-    "pimf": 4,
-    "constant": 1,
-}
+#: Parameters per term kind: the one table, kept with the file codecs below this layer; the
+#: kinds are the core's (a test checks the two agree).
+_PARAMS = PARAM_COUNT
 TERM_KINDS: tuple[str, ...] = tuple(_core.KINDS["term"])
 
 
