@@ -66,6 +66,17 @@ _AGGREGATIONS = {"max", "unbounded_sum", "probor", "bounded_sum"}
 _DEFUZZIFIERS = {"centroid", "bisector", "mom", "som", "lom", "weighted_average"}
 
 
+class FileContext:
+    """The file a reader is in, for error messages that name it (``path:line: key: …``)."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
+        """A :class:`~fuzzy_l1.errors.FuzzyFileError` at ``line`` of this file, for ``key``."""
+        return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
+
+
 def read_text(path: str | os.PathLike[str]) -> tuple[str, str]:
     """``(text, name)`` of a UTF-8 file no larger than :data:`MAX_BYTES`."""
     name = os.fspath(path)

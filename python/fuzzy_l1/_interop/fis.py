@@ -31,6 +31,7 @@ from ._describe import (
     validate_variable,
     write_text,
 )
+from ._describe import FileContext as FileContext
 
 _AND = {"min": "min", "prod": "product"}
 _OR = {"max": "max", "probor": "probor", "algebraic_sum": "probor"}
@@ -65,16 +66,6 @@ _Keys: TypeAlias = dict[str, _Item]
 _Term: TypeAlias = tuple[str, str, list[float]]
 
 
-class _Ctx:
-    """File name for error messages."""
-
-    def __init__(self, name: str) -> None:
-        self.name = name
-
-    def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
-        return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
-
-
 def read_fis(path: str | os.PathLike[str]) -> Description:
     """Reads a Mamdani ``.fis`` file into a description; every construct it cannot
     represent exactly raises :class:`~fuzzy_l1.errors.FuzzyFileError`."""
@@ -84,7 +75,7 @@ def read_fis(path: str | os.PathLike[str]) -> Description:
 
 def loads_fis(text: str, name: str = "<string>") -> Description:
     """Like :func:`read_fis`, from text; ``name`` is used in error messages."""
-    ctx = _Ctx(name)
+    ctx = FileContext(name)
     sections = _split_sections(text, ctx)
     if "System" not in sections:
         raise ctx.err(None, "System", "missing [System] section")
@@ -126,7 +117,7 @@ def loads_fis(text: str, name: str = "<string>") -> Description:
     return desc
 
 
-def _resolution(text: str, ctx: _Ctx) -> int:
+def _resolution(text: str, ctx: FileContext) -> int:
     """The sampling resolution from the comment the writer leaves, else 1001."""
     for no, line in enumerate(text.splitlines(), start=1):
         if line.startswith(_RESOLUTION_TAG):
@@ -137,7 +128,7 @@ def _resolution(text: str, ctx: _Ctx) -> int:
     return 1001
 
 
-def _split_sections(text: str, ctx: _Ctx) -> _Sections:
+def _split_sections(text: str, ctx: FileContext) -> _Sections:
     sections: _Sections = {}
     current: str | None = None
     for no, raw in enumerate(text.splitlines(), start=1):
@@ -162,7 +153,7 @@ def _split_sections(text: str, ctx: _Ctx) -> _Sections:
 
 
 def _keys(
-    lines: list[_Line], ctx: _Ctx, section: str, allowed: Collection[str]
+    lines: list[_Line], ctx: FileContext, section: str, allowed: Collection[str]
 ) -> tuple[_Keys, int]:
     out: _Keys = {}
     for no, line in lines[1:]:
@@ -177,14 +168,14 @@ def _keys(
     return out, lines[0][0]
 
 
-def _quoted(item: _Item, ctx: _Ctx, key: str) -> str:
+def _quoted(item: _Item, ctx: FileContext, key: str) -> str:
     value, no = item
     if len(value) < 2 or value[0] != "'" or value[-1] != "'" or "'" in value[1:-1]:
         raise ctx.err(no, key, f"expected a quoted string, got {value[:40]!r}")
     return value[1:-1]
 
 
-def _count(item: _Item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
+def _count(item: _Item, ctx: FileContext, key: str, lo: int, hi: int) -> int:
     value, no = item
     if not re.fullmatch(r"\d+", value):
         raise ctx.err(no, key, f"expected a whole number, got {value[:40]!r}")
@@ -194,7 +185,7 @@ def _count(item: _Item, ctx: _Ctx, key: str, lo: int, hi: int) -> int:
     return n
 
 
-def _method(sysd: _Keys, key: str, table: dict[str, str], ctx: _Ctx) -> str:
+def _method(sysd: _Keys, key: str, table: dict[str, str], ctx: FileContext) -> str:
     name = _quoted(sysd[key], ctx, f"System.{key}")
     if name not in table:
         raise ctx.err(
@@ -205,7 +196,7 @@ def _method(sysd: _Keys, key: str, table: dict[str, str], ctx: _Ctx) -> str:
     return table[name]
 
 
-def _variable(sections: _Sections, sec: str, ctx: _Ctx) -> Variable:
+def _variable(sections: _Sections, sec: str, ctx: FileContext) -> Variable:
     if sec not in sections:
         raise ctx.err(None, sec, "missing section")
     d, head = _keys(sections[sec], ctx, sec, ("Name", "Range", "NumMFs", "MF"))
@@ -247,7 +238,7 @@ def _variable(sections: _Sections, sec: str, ctx: _Ctx) -> Variable:
     return var
 
 
-def _mf(item: _Item, ctx: _Ctx, key: str) -> _Term:
+def _mf(item: _Item, ctx: FileContext, key: str) -> _Term:
     value, no = item
     m = _MF_LINE.match(f"MF0={value}")
     if m is None:
@@ -267,7 +258,9 @@ def _mf(item: _Item, ctx: _Ctx, key: str) -> _Term:
     return (label, kind, params)
 
 
-def _rules(lines: list[_Line], desc: Description, n_rules: int, ctx: _Ctx) -> list[dict[str, Any]]:
+def _rules(
+    lines: list[_Line], desc: Description, n_rules: int, ctx: FileContext
+) -> list[dict[str, Any]]:
     body = lines[1:]
     if len(body) != n_rules:
         no = body[-1][0] if body else lines[0][0]
@@ -302,7 +295,7 @@ def _rules(lines: list[_Line], desc: Description, n_rules: int, ctx: _Ctx) -> li
 
 
 def _indices(
-    text: str, variables: list[Variable], ctx: _Ctx, no: int, key: str
+    text: str, variables: list[Variable], ctx: FileContext, no: int, key: str
 ) -> list[tuple[int | None, bool]]:
     parts = text.split()
     if len(parts) != len(variables):

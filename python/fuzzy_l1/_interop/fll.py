@@ -29,6 +29,7 @@ from ._describe import (
     validate_variable,
     write_text,
 )
+from ._describe import FileContext as FileContext
 
 #: ``(key, value, line)`` of an indented line; ``(kind, name, line, body)`` of a block;
 #: the values of a block's keys with their lines; one term ``(label, kind, params)``;
@@ -108,14 +109,6 @@ _BLOCK_KEYS = {
 }
 
 
-class _Ctx:
-    def __init__(self, name: str) -> None:
-        self.name = name
-
-    def err(self, line: int | None, key: str, msg: str) -> FuzzyFileError:
-        return FuzzyFileError(f"{key}: {msg}", field=key, path=self.name, line=line)
-
-
 def read_fll(path: str | os.PathLike[str]) -> Description:
     """Reads a Mamdani ``.fll`` file into a description; every construct it cannot
     represent exactly raises :class:`~fuzzy_l1.errors.FuzzyFileError`."""
@@ -123,7 +116,7 @@ def read_fll(path: str | os.PathLike[str]) -> Description:
     return loads_fll(text, name)
 
 
-def _blocks(text: str, ctx: _Ctx) -> list[_Block]:
+def _blocks(text: str, ctx: FileContext) -> list[_Block]:
     """``[(kind, name, line, [(key, value, line)])]`` in file order."""
     blocks: list[_Block] = []
     for no, raw in enumerate(text.splitlines(), start=1):
@@ -152,7 +145,7 @@ def _blocks(text: str, ctx: _Ctx) -> list[_Block]:
 
 def loads_fll(text: str, name: str = "<string>") -> Description:
     """Like :func:`read_fll`, from text; ``name`` is used in error messages."""
-    ctx = _Ctx(name)
+    ctx = FileContext(name)
     blocks = _blocks(text, ctx)
     engines = [b for b in blocks if b[0] == "Engine"]
     if len(engines) != 1:
@@ -193,7 +186,7 @@ def loads_fll(text: str, name: str = "<string>") -> Description:
     return desc
 
 
-def _single(body: list[_Entry], keys: Collection[str], ctx: _Ctx, owner: str) -> _Keys:
+def _single(body: list[_Entry], keys: Collection[str], ctx: FileContext, owner: str) -> _Keys:
     out: _Keys = {}
     for key, value, no in body:
         if key not in keys:
@@ -207,7 +200,7 @@ def _single(body: list[_Entry], keys: Collection[str], ctx: _Ctx, owner: str) ->
 
 
 def _variable(
-    kind: str, vname: str, head: int, body: list[_Entry], ctx: _Ctx
+    kind: str, vname: str, head: int, body: list[_Entry], ctx: FileContext
 ) -> tuple[Variable, _Settings | None]:
     if not _NAME.fullmatch(vname) or vname in _RESERVED:
         raise ctx.err(head, kind, f"{vname!r} is not a valid variable name")
@@ -245,7 +238,7 @@ def _variable(
     return var, _output_settings(vname, head, d, ctx)
 
 
-def _output_settings(vname: str, head: int, d: _Keys, ctx: _Ctx) -> _Settings:
+def _output_settings(vname: str, head: int, d: _Keys, ctx: FileContext) -> _Settings:
     for key, ok in (("default", ("nan",)), ("lock-previous", ("false",))):
         if key in d and d[key][0] not in ok:
             raise ctx.err(d[key][1], f"{vname}.{key}", f"only {ok[0]} is supported")
@@ -278,7 +271,7 @@ def _output_settings(vname: str, head: int, d: _Keys, ctx: _Ctx) -> _Settings:
     return _AGG[agg], _DEFUZZ[parts[0]], resolution
 
 
-def _term(value: str, no: int, vname: str, ctx: _Ctx) -> _Term:
+def _term(value: str, no: int, vname: str, ctx: FileContext) -> _Term:
     parts = value.split()
     key = f"{vname}.term"
     if len(parts) < 2:
@@ -299,7 +292,7 @@ def _term(value: str, no: int, vname: str, ctx: _Ctx) -> _Term:
     return (label, kind, [params[i] for i in order])
 
 
-def _rule_block(block: _Block, desc: Description, ctx: _Ctx) -> None:
+def _rule_block(block: _Block, desc: Description, ctx: FileContext) -> None:
     _, _, head, body = block
     d = _single(body, _BLOCK_KEYS, ctx, "RuleBlock")
     if "enabled" in d and d["enabled"][0] != "true":
@@ -331,7 +324,7 @@ def _rule_block(block: _Block, desc: Description, ctx: _Ctx) -> None:
     desc["rules"] = [_rule(text, no, r, desc, ctx) for r, (text, no) in enumerate(rules)]
 
 
-def _rule(text: str, no: int, r: int, desc: Description, ctx: _Ctx) -> dict[str, Any]:
+def _rule(text: str, no: int, r: int, desc: Description, ctx: FileContext) -> dict[str, Any]:
     key = f"RuleBlock.rule[{r + 1}]"
     tokens = text.split()
     if len(tokens) < 2 or tokens[0] != "if" or "then" not in tokens:
@@ -381,7 +374,7 @@ def _rule(text: str, no: int, r: int, desc: Description, ctx: _Ctx) -> dict[str,
 
 
 def _propositions(
-    tokens: list[str], ctx: _Ctx, no: int, key: str, allow_not: bool
+    tokens: list[str], ctx: FileContext, no: int, key: str, allow_not: bool
 ) -> tuple[list[tuple[str, str, bool]], list[str]]:
     props: list[tuple[str, str, bool]] = []
     conns: list[str] = []
@@ -408,13 +401,13 @@ def _propositions(
         i = j + 2
 
 
-def _lookup(var: str, names: list[str], ctx: _Ctx, no: int, key: str) -> int:
+def _lookup(var: str, names: list[str], ctx: FileContext, no: int, key: str) -> int:
     if var not in names:
         raise ctx.err(no, key, f"unknown variable {var!r} (known: {', '.join(names)})")
     return names.index(var)
 
 
-def _term_index(var: Variable, term: str, ctx: _Ctx, no: int, key: str) -> int:
+def _term_index(var: Variable, term: str, ctx: FileContext, no: int, key: str) -> int:
     labels = [t[0] for t in var["terms"]]
     if term not in labels:
         raise ctx.err(no, key, f"{var['name']!r} has no term {term!r} (known: {', '.join(labels)})")
