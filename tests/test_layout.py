@@ -13,8 +13,10 @@ PACKAGE = Path(__file__).resolve().parents[1] / "python" / "fuzzy_l1"
 SOURCES = sorted(PACKAGE.rglob("*.py"))
 #: Longest function body in lines, its docstring not counted.
 MAX_BODY = 80
-#: Imported on first use only, so that the package works without them.
-LAZY = ("matplotlib", "dask", "tqdm", "pandas")
+#: Imported on first use only, so that the package works without them. python-control (the
+#: ``fuzzy_l1[control]`` extra) is one like matplotlib: systems are read from it by duck
+#: typing, and only writing one (``Scenario.linearised``, ``L1Analysis.loop``) imports it.
+LAZY = ("matplotlib", "dask", "tqdm", "pandas", "control")
 
 
 def _functions(tree: ast.AST):

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, real_array
+from ._html import inline_figure, section, table
 from ._limits import MAX_WORKERS
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
@@ -86,6 +87,30 @@ class SimResult:
     def plot(self, **kwargs: Any) -> Figure:
         """Response figure (r and y, u, k, e); see :func:`fuzzy_l1.plotting.plot_response`."""
         return plot_response([self], **kwargs)
+
+    def _repr_html_(self) -> str:
+        """The headline figures as a notebook table (J, outcome, max|e|, max|u|, ISE,
+        k range, integrator) beside the response figure where matplotlib is installed."""
+        m = self.metrics
+        state = f"diverged at t = {self.t_diverged:.4g} s" if self.diverged else "ok"
+        rows = [
+            ("gain", self.label),
+            ("J", self.cost),
+            ("outcome", state),
+            ("max|e|", m.get("max_abs_e", float("nan"))),
+            ("max|u| (samples)", m.get("max_abs_u", float("nan"))),
+            ("peak|u| (every step)", m.get("peak_abs_u", float("nan"))),
+            ("ISE", m.get("ise", float("nan"))),
+            ("k range (1/s)", [m.get("k_min", float("nan")), m.get("k_max", float("nan"))]),
+            ("samples", len(self.t)),
+            ("integrator", self.integrator),
+        ]
+        return section(
+            f"SimResult of {self.scenario.name!r}",
+            table("run", rows),
+            inline_figure(self.plot),
+            notes=[self.integrator_note] if self.integrator_note else [],
+        )
 
 
 def check_schedule_gain(gain: FuzzyGain, field: str = "gain") -> FuzzyGain:

@@ -205,6 +205,7 @@ def analyze(
         gain_margin_lower=_frozen(raw, "gain_margin_lower", shape),
     )
     object.__setattr__(res, "notes", notes_for(res))
+    object.__setattr__(res, "_scenario", scenario)  # for L1Analysis.loop
     return res
 
 

@@ -5,10 +5,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
+
+from .._html import grid, inline_figure, section, table
+from ..errors import ConfigError
+
+if TYPE_CHECKING:
+    from .._model.scenario import Scenario
 
 __all__ = ["L1Analysis", "interval_text", "fmt"]
 
@@ -120,3 +126,71 @@ class L1Analysis:
                 f"smallest delay margin {fmt(self.tdm[i, j])} s at k = {self.k[i]:.4g}"
             )
         return "\n".join(lines)
+
+    #: The scenario analysed, set on the instance by :func:`~fuzzy_l1.analyze`. A
+    #: ``ClassVar`` so that it is not a field (it stays out of ``==``, ``repr`` and
+    #: ``asdict``); ``dataclasses.replace`` does not carry it over.
+    _scenario: ClassVar[Scenario | None] = None
+
+    def loop(self, k: float, omega: float = 1.0, which: str = "open") -> Any:
+        """The reference loop of the analysed scenario, in this analysis's ``form``, at the
+        frozen filter gain ``k`` (1/s) and input gain ``omega``, as a ``control.StateSpace``
+        (needs python-control): ``which="open"`` the loop opened at the plant input
+        (negative-feedback convention: ``control.stability_margins`` of it gives this
+        analysis's margins), ``"closed"`` that loop closed, ``"reference"`` the reference
+        system (inputs ``r``, ``f``; outputs ``y``, ``u``, ``x1 … xn``). See
+        :meth:`fuzzy_l1.Scenario.linearised` and docs/CONTROL.md."""
+        if self._scenario is None:
+            raise ConfigError(
+                "k: this L1Analysis holds no scenario (it was not made by analyze()); "
+                "use Scenario.linearised",
+                "k",
+            )
+        return self._scenario.linearised(k, omega, which=which, form=self.form)
+
+    def __repr__(self) -> str:
+        return (
+            f"L1Analysis({self.form} form, {self.k.size} k in [{self.k[0]:.4g}, "
+            f"{self.k[-1]:.4g}] x {self.omega.size} omega, certified at each fixed k in "
+            f"{interval_text(self.certified_k)})"
+        )
+
+    def _repr_html_(self) -> str:
+        """The headline figures as notebook tables (certified k range; λ, delay and phase
+        margin at the k nearest ``k_fixed``, per ω; the notes) and the figure of
+        :meth:`plot` where matplotlib is installed."""
+        i = int(np.argmin(np.abs(self.k - self.k_fixed))) if math.isfinite(self.k_fixed) else 0
+        head = [
+            ("form", self.form),
+            ("Lipschitz bound L", self.lipschitz),
+            ("k grid (1/s)", f"[{self.k[0]:.4g}, {self.k[-1]:.4g}], {self.k.size} values"),
+            ("ω grid", list(self.omega)),
+            ("certified at each fixed k in", interval_text(self.certified_k)),
+            ("k_fixed (1/s)", self.k_fixed),
+        ]
+        per_omega = [
+            (
+                w,
+                self.lam[i, j],
+                self.tdm[i, j],
+                math.degrees(self.phase_margin[i, j]),
+                self.gain_margin_upper[i, j],
+                float(self.tdm[:, j].min()),
+            )
+            for j, w in enumerate(self.omega)
+        ]
+        header = [
+            "ω",
+            "λ",
+            "delay margin (s)",
+            "phase margin (°)",
+            "gain margin",
+            "min delay margin (s)",
+        ]
+        return section(
+            "L1Analysis",
+            table("design analysis", head),
+            grid(f"at k = {self.k[i]:.4g} (the grid value nearest k_fixed)", header, per_omega),
+            inline_figure(self.plot),
+            notes=self.notes,
+        )

@@ -23,8 +23,10 @@ from typing import Any, ClassVar, Literal, cast
 import numpy as np
 
 from .._checks import is_real_number, number, real_array
+from .._interop.lti import loop_system, plant_matrices, siso_polynomials
 from .._native import _core
 from ..errors import ConfigError, ShapeError
+from .display import scenario_html
 from .reference import Reference
 
 __all__ = [
@@ -88,6 +90,19 @@ DRIVE_KINDS = tuple(k for k in _core.KINDS["drive"] if k != "expr")
 #: Kinds of ``InputChannel`` and of ``Integrator``.
 CHANNEL_KINDS: tuple[str, ...] = tuple(_core.KINDS["input_channel"])
 INTEGRATOR_KINDS: tuple[str, ...] = tuple(_core.KINDS["integrator"])
+
+
+def _check_other_fields(cls: Any, fields: dict[str, Any], taken: set[str], prefix: str) -> None:
+    """The keyword arguments of a ``from_control`` are fields of ``cls`` not taken by the
+    system itself; anything else is a :class:`ConfigError` (not Python's TypeError)."""
+    allowed = {f.name for f in dataclasses.fields(cls)} - taken
+    unknown = sorted(set(fields) - allowed)
+    if unknown:
+        raise ConfigError(
+            f"{prefix}{unknown[0]}: not a field from_control takes here (allowed: "
+            f"{', '.join(sorted(allowed))})",
+            field=f"{prefix}{unknown[0]}",
+        )
 
 
 def _check_signal(value: Any, field_name: str, builtins: tuple[str, ...]) -> None:
@@ -165,6 +180,13 @@ class Unmodeled:
                 field="plant.unmodeled.drive_weights",
             )
 
+    @classmethod
+    def from_control(cls, sys: Any, drive: str = "paper2", drive_weights: Any = None) -> Unmodeled:
+        """The block ``N(s)/D(s)`` of a SISO continuous-time ``control.TransferFunction``
+        (its ``num`` and ``den``, leading zeros dropped), driven by ``drive``."""
+        num, den = siso_polynomials(sys, "plant.unmodeled")
+        return cls(num=num or (0.0,), den=den, drive=drive, drive_weights=drive_weights)
+
     def to_core(self) -> dict[str, Any]:
         drive = _signal_core(self.drive, DRIVE_KINDS)
         if self.drive == "linear":
@@ -233,6 +255,19 @@ class Plant:
         """Plant order."""
         return len(self.b)
 
+    @classmethod
+    def from_control(cls, sys: Any, *, poles: Any = None, km: Any = None, **fields: Any) -> Plant:
+        """The plant of a SISO continuous-time ``control.StateSpace`` (``A``, ``B``, ``C``
+        as they are; ``D`` must be zero) or strictly proper ``control.TransferFunction``
+        (realised in controllable canonical form: ``D(s) w = u``, ``x1 = w``, ``x2 = ẇ``,
+        …, ``c`` the numerator, lowest power first; ``1/s²`` gives the paper's double
+        integrator). Give exactly one of ``poles`` or ``km``; ``fields`` are the other
+        :class:`Plant` fields (``input_channel``, ``unmodeled``, ``nonlinearity``, …) with
+        their defaults. Validated as every plant is (docs/CONTROL.md)."""
+        _check_other_fields(cls, fields, {"A", "b", "c", "poles", "km"}, "plant.")
+        A, b, c = plant_matrices(sys, "plant.sys")
+        return cls(A=A, b=b, c=c, poles=poles, km=km, **fields)
+
     def to_core(self) -> dict[str, Any]:
         nl = _signal_core(self.nonlinearity, NONLINEARITY_KINDS)
         if self.nonlinearity == "linear":
@@ -282,6 +317,15 @@ class L1Settings:
         _set(self, "omega_bounds", bounds)
         _set(self, "filter_num", _floats(self.filter_num, "l1.filter_num", 1))
         _set(self, "filter_den", _floats(self.filter_den, "l1.filter_den", 1))
+
+    @classmethod
+    def from_control(cls, D: Any, **fields: Any) -> L1Settings:
+        """Settings whose filter ``D(s)`` is the SISO continuous-time
+        ``control.TransferFunction`` ``D`` (strictly proper and stable; the core checks);
+        ``fields`` are the other settings."""
+        _check_other_fields(cls, fields, {"filter_num", "filter_den"}, "l1.")
+        num, den = siso_polynomials(D, "l1.filter")
+        return cls(filter_num=num or (0.0,), filter_den=den, **fields)
 
     def to_core(self, n: int) -> dict[str, Any]:
         q = self.Q if self.Q is not None else tuple(np.eye(n).tolist())
@@ -472,6 +516,25 @@ class Scenario:
         ``Scenario.from_toml`` of it gives an equal scenario."""
         text: str = _FILE_FORMAT["write"](self, path)
         return text
+
+    def linearised(
+        self, k: float, omega: float = 1.0, *, which: str = "reference", form: str = "model"
+    ) -> Any:
+        """The reference system of docs/ANALYSIS.md §1 at the frozen filter gain ``k``
+        (1/s) and input gain ``omega``, as a ``control.StateSpace`` (needs python-control):
+        ``which="reference"`` (inputs ``r``, ``f``; outputs ``y``, ``u``, ``x1 … xn``),
+        ``"open"`` (the loop opened at the plant input, negative-feedback convention, so
+        ``control.stability_margins`` gives :func:`fuzzy_l1.analyze`'s margins) or
+        ``"closed"`` (that loop closed). ``form``: ``"model"`` or ``"standard"``, as in
+        :func:`fuzzy_l1.analyze`. States ``x1 … xn``, ``ua`` (lag channel, model form),
+        ``xi1 …`` (the filter). See docs/CONTROL.md."""
+        raw = _core.reference_loop(self.model, number(k, "k"), number(omega, "omega"), form)
+        lag = form == "model" and self.plant.input_channel.kind == "lag"
+        return loop_system(dict(raw), which, c=self.plant.c, lag=lag, name=self.name)
+
+    def _repr_html_(self) -> str:
+        """The designed controller as a notebook table (poles, km, kg, schedule)."""
+        return scenario_html(self)
 
     def describe(self) -> dict[str, Any]:
         """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``."""

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._checks import FloatArray
+from .._html import grid, inline_figure, section, table
 from .._jsonable import to_jsonable
 from .._model.scenario import Scenario
 from ..errors import ConfigError
@@ -155,6 +156,31 @@ class MonteCarloResult:
         divergence against the most influential parameter; see
         :func:`fuzzy_l1.robust.plot_monte_carlo`."""
         return plot_monte_carlo(self, **kwargs)
+
+    def _repr_html_(self) -> str:
+        """The headline figures as notebook tables (draws, divergence rate with its 95 %
+        Wilson interval, 5/50/95 % quantiles of J, max|u|, max|e|) beside the figure of
+        :meth:`plot` where matplotlib is installed."""
+        rate, lo, hi = self.divergence_rate()
+        rows = [
+            ("gain", self.label),
+            ("draws", self.n),
+            ("diverged", f"{rate:.3g} (95 % interval [{lo:.3g}, {hi:.3g}])"),
+            ("seed", "none" if self.seed is None else self.seed),
+            ("resampled draws", self.resampled),
+        ]
+        quantiles = [
+            (name, *self.quantiles(metric))
+            for name, metric in (("J", "cost"), ("max|u|", "max_abs_u"), ("max|e|", "max_abs_e"))
+            if metric == "cost" or metric in self.metrics
+        ]
+        return section(
+            f"MonteCarloResult of {self.scenario_name!r}",
+            table("Monte Carlo", rows),
+            grid("over the draws that did not diverge", ["", "5 %", "50 %", "95 %"], quantiles),
+            inline_figure(self.plot),
+            notes=[f"uncertain: {', '.join(self.params)}"] if self.params else [],
+        )
 
     def _fields(self) -> dict[str, Any]:
         d: dict[str, Any] = {k: getattr(self, k) for k in _ARRAYS}

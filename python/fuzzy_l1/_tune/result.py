@@ -36,9 +36,11 @@ from numpy.typing import NDArray
 
 from .._checks import real_array
 from .._files import atomic_write, check_output_file, read_json
+from .._html import grid, inline_figure, section, table
 from .._jsonable import to_jsonable
 from .._limits import MAX_DATA_FILE_BYTES
 from .._model.fuzzy_gain import FuzzyGain
+from .._model.paper import PAPER_PARAM_NAMES
 from .._plotting import plot_convergence
 from ..errors import ConfigError, InputFileError, OutputError
 
@@ -189,3 +191,19 @@ class OptimizeResult(dict[str, Any]):
         return "\n".join(lines)
 
     __str__ = __repr__
+
+    def _repr_html_(self) -> str:
+        """The headline figures as a notebook table (best cost, why the run ended,
+        generations, evaluations, time), the best parameters (named in paper mode) and
+        the convergence figure where matplotlib is installed and there is a history."""
+        rows = [
+            (key, self[key])
+            for key in ("fun", "message", "success", "nit", "nfev", "elapsed", "problem")
+            if key in self
+        ]
+        x = np.ravel(np.asarray(self.get("x", []), dtype=np.float64))
+        paper = self.get("problem") == "paper" and x.size == len(PAPER_PARAM_NAMES)
+        names = PAPER_PARAM_NAMES if paper else tuple(f"x[{i}]" for i in range(x.size))
+        best = grid("best parameters x", ["parameter", "value"], zip(names, x, strict=True))
+        figure = inline_figure(self.plot) if self.get("history") else ""
+        return section("OptimizeResult", table("optimisation", rows), best, figure)
