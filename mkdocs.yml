@@ -27,6 +27,7 @@ nav:
       - Optimisation: OPTIMIZE.md
       - Design analysis: ANALYSIS.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
+      - python-control and Jupyter: CONTROL.md
       - Robustness and Monte Carlo: ROBUSTNESS.md
       - Reliability and limits: RELIABILITY.md
       - Reproduction of the paper: REPRODUCTION.md

@@ -77,7 +77,7 @@ def inline_figure(draw: Callable[[], Any]) -> str:
     fig = draw()
     try:
         buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=_DPI, bbox_inches="tight")
+        fig.savefig(buf, format="png", dpi=_DPI)
     finally:
         plt.close(fig)
     data = base64.b64encode(buf.getvalue()).decode("ascii")
