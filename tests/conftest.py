@@ -3,7 +3,8 @@
 The folders mirror the package's layers: ``model/`` (scenario, reference, expressions,
 fuzzy systems, kinds), ``simulation/`` (the closed loop, adaptation, integrators),
 ``plotting/``, ``io/`` (scenario and experiment files), ``tune/`` (swarm and driver),
-``app/`` (command line, paper reproduction), ``interop/`` (``.fis`` and ``.fll`` files)
+``app/`` (command line, paper reproduction), ``interop/`` (``.fis`` and ``.fll`` files,
+python-control systems), ``display/`` (the notebook display, ``examples/tour.ipynb``)
 and ``oracles/`` (the core against independent implementations). Test-only helper
 modules (``oracles/_fuzzy_reference.py``, ``oracles/reference_loop.py``,
 ``tune/_objectives.py``, ``interop/_interop_systems.py``) and the benchmark peers are
