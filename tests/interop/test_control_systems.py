@@ -6,6 +6,8 @@ typed error naming its field."""
 from __future__ import annotations
 
 import dataclasses
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -151,3 +153,23 @@ def test_bad_filters_and_blocks_are_typed_errors():
     with pytest.raises(fuzzy_l1.FuzzyL1Error) as info:
         fuzzy_l1.Scenario(l1=biproper)
     assert info.value.field == "l1.filter.num"
+
+
+def test_reading_needs_no_python_control_and_writing_names_the_extra():
+    # A fresh interpreter where `import control` fails: systems are read by duck typing.
+    code = """
+import sys
+sys.modules["control"] = None
+import fuzzy_l1
+from scipy.signal import TransferFunction
+plant = fuzzy_l1.Plant.from_control(TransferFunction([1.0], [1.0, 0.0, 0.0]), km=[4.0, 4.0])
+assert plant.A == ((0.0, 1.0), (0.0, 0.0))
+try:
+    fuzzy_l1.Scenario(plant=plant).linearised(20.0)
+except ImportError as exc:
+    assert "fuzzy_l1[control]" in str(exc), exc
+else:
+    raise AssertionError("linearised without python-control")
+"""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr

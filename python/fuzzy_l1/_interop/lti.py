@@ -190,7 +190,12 @@ def loop_system(
         raise ConfigError(
             f"which: {which!r} is not one of {', '.join(map(repr, LOOP_KINDS))}", "which"
         )
-    import control  # the optional extra fuzzy_l1[control], needed only here
+    try:
+        import control  # the optional extra fuzzy_l1[control], needed only here
+    except ImportError as exc:
+        raise ImportError(
+            "writing a python-control system needs python-control: pip install 'fuzzy_l1[control]'"
+        ) from exc
 
     a_open, a_closed = np.asarray(raw["a_open"], float), np.asarray(raw["a_closed"], float)
     b_open = np.asarray(raw["b_open"], float).reshape(-1, 1)
