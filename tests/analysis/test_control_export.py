@@ -129,3 +129,26 @@ def test_bad_arguments_are_typed_errors():
     res = fuzzy_l1.analyze(sc, k=[20.0], omega=[1.0], check_lipschitz=False)
     with pytest.raises(ConfigError, match="linearised"):
         dataclasses.replace(res).loop(20.0)
+
+
+def test_reference_system_is_the_large_gamma_limit_of_the_simulated_loop():
+    # The simulator's adaptive loop (predictor, projection laws, filter) against the
+    # exported reference system, driven by the same r = cos 0.5t with f = 2 x1 − x2 closed
+    # around its f input: two independent computations of the same limit. The L1 bound
+    # ‖x − x_ref‖ ≤ γ/√Γ predicts at least a factor √100 = 10 over two decades of Γ
+    # (measured: 1.0e-4, 2.9e-5, 6.8e-6 at Γ = 1e5, 1e6, 1e7).
+    base = fuzzy_l1.paper_scenario(1, t_end=2.0)
+    plant = dataclasses.replace(base.plant, nonlinearity="linear", nonlinearity_weights=(2.0, -1.0))
+    ref = base.linearised(20.0)
+    K = np.zeros((2, 4))  # f = 2 x1 − x2 from the outputs x1, x2 into the input f
+    K[1, 2], K[1, 3] = 2.0, -1.0
+    closed = control.ss(ref.A + ref.B @ K @ ref.C, ref.B, ref.C, ref.D)
+    errors = {}
+    for gamma in (1e5, 1e6, 1e7):
+        sc = dataclasses.replace(base, plant=plant, l1=dataclasses.replace(base.l1, gamma=gamma))
+        run = fuzzy_l1.simulate(sc)
+        out = control.forced_response(closed, T=run.t, U=np.vstack([run.r, 0 * run.t])).outputs
+        errors[gamma] = (np.max(np.abs(run.y - out[0])), np.max(np.abs(run.u - out[1])))
+    assert errors[1e6][0] <= 1e-4 and errors[1e6][1] <= 0.05  # max|u| ≈ 153
+    assert errors[1e5][0] > errors[1e6][0] > errors[1e7][0]
+    assert errors[1e5][0] >= 10 * errors[1e7][0] and errors[1e5][1] >= 10 * errors[1e7][1]
