@@ -25,6 +25,7 @@ from _objectives import InterruptAfter, nan_objective, rastrigin, slow_sphere, s
 
 from fuzzy_l1._tune import evaluate as evaluate_module
 from fuzzy_l1._tune import optimize as optimize_module
+from fuzzy_l1._tune import problem as problem_module
 from fuzzy_l1._tune import result as result_module
 from fuzzy_l1._tune.checkpoint import load_checkpoint, save_checkpoint
 from fuzzy_l1._tune.optimize import optimize
@@ -435,9 +436,11 @@ def test_paper_mode_uses_the_core_modules(monkeypatch: pytest.MonkeyPatch, tmp_p
     # The driver and the evaluator take these names from the core-backed modules at
     # import; the stand-ins replace them where they are looked up.
     fakes = {
-        optimize_module: {
+        problem_module: {
             "paper_scenario": paper_scenario,
             "PAPER_BOUNDS": np.array([[0.0, 1.0]] * 9),
+        },
+        optimize_module: {
             "paper_output_mfs": lambda x: np.reshape(np.concatenate([x, x[:6]]), (5, 3)),
             "FuzzyGain": FuzzyGain,
         },

@@ -18,32 +18,26 @@ import os
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from numbers import Integral
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray, check_bounds, check_int, check_real, real_array
-from .._jsonable import to_jsonable
+from .._checks import FloatArray, check_int, check_real
 from .._limits import MAX_ITERS, MAX_PARTICLES, MAX_WORKERS
 from .._model.fuzzy_gain import FuzzyGain
-from .._model.paper import PAPER_BOUNDS, paper_output_mfs
-from .._presets import paper_scenario
-from ..errors import CheckpointError, ConfigError, ShapeError
-from .certify import certified_gain_range, certified_objective
-from .checkpoint import (
-    check_checkpoint_path,
-    check_fingerprint,
-    load_checkpoint,
-    save_checkpoint,
-)
+from .._model.paper import paper_output_mfs
+from .certify import certified_objective
+from .checkpoint import check_checkpoint_path, save_checkpoint
 from .evaluate import Objective, evaluator
-from .pso import ParticleSwarm, check_swarm_size
+from .job import Job, check_consts, check_hooks, opt_int
+from .job import fingerprint as run_fingerprint
+from .job import settings as run_settings
+from .problem import set_problem
+from .pso import check_swarm_size
 from .result import OptimizeResult
-from .robust import robust_cost
+from .run_state import Run, start_run
+from .variants import set_certified, set_robust
 
 __all__ = ["optimize"]
 
@@ -58,228 +52,7 @@ _MESSAGES = {
 _Costs = Callable[[FloatArray], FloatArray]
 
 
-@dataclass
-class _Run:
-    """Everything a run carries from one generation to the next (what a checkpoint holds)."""
-
-    swarm: ParticleSwarm
-    history: list[dict[str, Any]] = field(default_factory=list)
-    nfev: int = 0
-    stall: int = 0
-    elapsed: float = 0.0
-    population: FloatArray | None = None
-    population_costs: FloatArray | None = None
-
-
-def _restore(path: Path, fingerprint: dict[str, Any], n_particles: int, dims: int) -> _Run:
-    """Load a checkpoint written by :func:`optimize` for the run ``fingerprint`` describes;
-    anything inconsistent is a :class:`CheckpointError` (the file is left as it is)."""
-    stored, payload = load_checkpoint(path)
-    check_fingerprint(stored, fingerprint, str(path))
-    try:
-        swarm = ParticleSwarm.from_state(payload["swarm"])
-        run = _Run(
-            swarm=swarm,
-            history=_history(payload["history"], swarm.iteration),
-            nfev=check_int(payload["nfev"], "nfev", 0),
-            stall=check_int(payload["stall"], "stall", 0),
-            elapsed=check_real(payload["elapsed"], "elapsed", low=0.0),
-            population=_inside(payload["population"], "population", swarm, (n_particles, dims)),
-            population_costs=_finite(payload["population_costs"], (n_particles,)),
-        )
-        if (
-            swarm.iteration < 1
-            or swarm.n_particles != n_particles
-            or swarm.dims != dims
-            or swarm.bounds.tolist() != fingerprint["bounds"]
-            or run.nfev != swarm.iteration * n_particles
-        ):
-            raise ValueError("the swarm state does not match the run's settings")
-    except (KeyError, TypeError, ValueError, AttributeError) as exc:  # ConfigError too
-        raise CheckpointError(f"checkpoint {str(path)!r} is corrupt: {exc}", "checkpoint") from exc
-    return run
-
-
-_HISTORY_KEYS = {"generation", "best", "mean", "worst", "inertia", "elapsed"}
-
-
-def _history(raw: Any, iteration: int) -> list[dict[str, Any]]:
-    """The stored per-generation records: one per generation, numbered from 1."""
-    if not isinstance(raw, list) or len(raw) != iteration:
-        raise ValueError("history does not match the swarm state")
-    for i, h in enumerate(raw):
-        if not isinstance(h, dict) or set(h) != _HISTORY_KEYS or h["generation"] != i + 1:
-            raise ValueError(f"history[{i}] is malformed")
-        for key in _HISTORY_KEYS - {"generation"}:
-            check_real(h[key], f"history[{i}].{key}")
-    return list(raw)
-
-
-def _inside(raw: Any, field: str, swarm: ParticleSwarm, shape: tuple[int, ...]) -> FloatArray:
-    a = np.array(real_array(raw, field), dtype=np.float64)
-    if a.shape != shape:
-        raise ValueError(f"{field} has shape {a.shape}, expected {shape}")
-    if not (np.all(np.isfinite(a)) and np.all(a >= swarm.lb) and np.all(a <= swarm.ub)):
-        raise ValueError(f"{field} is not finite and inside the bounds")
-    return a
-
-
-def _finite(raw: Any, shape: tuple[int, ...]) -> FloatArray:
-    a = np.array(real_array(raw, "population_costs"), dtype=np.float64)
-    if a.shape != shape or not np.all(np.isfinite(a)):
-        raise ValueError(f"population_costs must be {shape} finite numbers")
-    return a
-
-
-def _identity(obj: Any) -> Any:
-    """A JSON-friendly description of a scenario/objective for the checkpoint fingerprint."""
-    if obj is None:
-        return None
-    if callable(obj) and not hasattr(obj, "to_dict"):
-        module = getattr(obj, "__module__", None) or type(obj).__module__
-        name = getattr(obj, "__qualname__", None) or type(obj).__qualname__
-        return f"{module}.{name}"
-    return to_jsonable(obj)
-
-
-def _opt_int(value: Any, field: str, minimum: int, maximum: int | None = None) -> int | None:
-    return None if value is None else check_int(value, field, minimum, maximum)
-
-
-@dataclass
-class _Job:
-    """The checked arguments of one :func:`optimize` call."""
-
-    n_particles: int
-    iters: int
-    workers: int | None
-    chunk_size: int | None
-    max_stall: int | None
-    ftol: float
-    max_time: float | None
-    consts: dict[str, float]
-    callback: Callable[[OptimizeResult], Any] | None
-    executor: Any
-    checkpoint: Path | None
-    resume: bool
-    rng: Any
-    progress: bool
-    scenario: Any = None
-    objective: Objective | None = None
-    problem: str = "paper"
-    box: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
-    seed: int | None = None
-    certify: bool = False
-    k_range: tuple[float, float] | None = None
-
-
-def _check_consts(
-    w0: Any, inertia_decay: Any, c1: Any, c2: Any, vmax_divisor: Any
-) -> dict[str, float]:
-    """The PSO constants, checked, keyed as :class:`ParticleSwarm` takes them."""
-    return {
-        "w0": check_real(w0, "w0", low=0.0),
-        "inertia_decay": check_real(
-            inertia_decay, "inertia_decay", low=0.0, high=1.0, low_open=True
-        ),
-        "c1": check_real(c1, "c1", low=0.0),
-        "c2": check_real(c2, "c2", low=0.0),
-        "vmax_divisor": check_real(vmax_divisor, "vmax_divisor", low=0.0, low_open=True),
-    }
-
-
-def _check_hooks(callback: Any, executor: Any, resume: Any, checkpoint: Any, rng: Any) -> None:
-    """The non-numeric arguments: callables, the executor, checkpoint and seed types."""
-    if callback is not None and not callable(callback):
-        raise ConfigError("callback must be callable or None", "callback")
-    if executor is not None and not callable(getattr(executor, "submit", None)):
-        raise ConfigError("executor must have a submit(fn, *args) method", "executor")
-    if not isinstance(resume, bool):
-        raise ConfigError("resume must be a bool", "resume")
-    if resume and checkpoint is None:
-        raise ConfigError("resume=True needs a checkpoint path", "resume")
-    if checkpoint is not None and not isinstance(checkpoint, (str, os.PathLike)):
-        raise ConfigError("checkpoint must be a path or None", "checkpoint")
-    if isinstance(rng, bool) or not (
-        rng is None or isinstance(rng, (Integral, np.random.Generator))
-    ):
-        raise ConfigError("rng must be an int seed, a numpy Generator or None", "rng")
-
-
-def _set_problem(job: _Job, scenario: Any, objective: Any, bounds: Any) -> None:
-    """A user ``objective`` over ``bounds``, or the paper problem (default scenario and
-    box) for ``scenario``."""
-    if objective is not None:
-        if not callable(objective):
-            raise ConfigError("objective must be callable", "objective")
-        if bounds is None:
-            raise ShapeError("bounds are required with objective=", "bounds")
-        job.scenario, job.objective, job.problem = None, objective, "objective"
-    else:
-        job.scenario = paper_scenario(1) if scenario is None else scenario
-        bounds = PAPER_BOUNDS if bounds is None else bounds
-    job.box = check_bounds(bounds)
-    job.seed = int(job.rng) if isinstance(job.rng, Integral) else None
-    if job.certify:
-        if job.problem != "paper" or job.box.shape[0] != 9:
-            raise ConfigError(
-                "certify=True needs the paper problem (9 output-MF parameters)", "certify"
-            )
-        job.k_range = certified_gain_range(job.scenario)
-
-
-def _set_robust(job: _Job, robust: dict[str, Any]) -> None:
-    """With ``scenarios=`` or ``uncertainty=``, the problem becomes the aggregate of the
-    paper cost over that fixed draw set (drawn once, from a child stream of the seed)."""
-    if robust["scenarios"] is None and robust["uncertainty"] is None:
-        if robust["n_draws"] is not None:
-            raise ConfigError("n_draws: only with uncertainty=", "n_draws")
-        return
-    if job.objective is not None:
-        raise ConfigError("scenarios=/uncertainty= cannot be combined with objective=", "objective")
-    job.objective = robust_cost(job.scenario, rng=job.rng, workers=job.workers, **robust)
-    job.problem = "robust"
-
-
-def _fingerprint(job: _Job) -> dict[str, Any]:
-    """What a checkpoint must match to be resumed by this call."""
-    return {
-        "problem": job.problem,
-        "n_particles": job.n_particles,
-        "dims": int(job.box.shape[0]),
-        "bounds": job.box.tolist(),
-        **job.consts,
-        "scenario": _identity(job.scenario),
-        "objective": _identity(job.objective),
-        "seed": job.seed,
-    } | ({"certify": list(job.k_range)} if job.k_range is not None else {})
-
-
-def _settings(job: _Job) -> dict[str, Any]:
-    """The settings recorded in the result (and in each checkpoint)."""
-    settings: dict[str, Any] = {
-        "n_particles": job.n_particles,
-        "iters": job.iters,
-        **job.consts,
-        "seed": job.seed,
-    }
-    settings.update(
-        max_stall=job.max_stall, ftol=job.ftol, max_time=job.max_time, bounds=job.box.tolist()
-    )
-    if job.k_range is not None:
-        settings["certify"] = list(job.k_range)
-    return settings
-
-
-def _start(job: _Job, fingerprint: dict[str, Any]) -> _Run:
-    """A fresh swarm, or the checkpointed run when resuming from an existing file."""
-    ckpt = job.checkpoint
-    if job.resume and ckpt is not None and ckpt.exists():
-        return _restore(ckpt, fingerprint, job.n_particles, int(job.box.shape[0]))
-    return _Run(ParticleSwarm(job.box, n_particles=job.n_particles, rng=job.rng, **job.consts))
-
-
-def _stop_status(job: _Job, run: _Run, start: float) -> int | None:
+def _stop_status(job: Job, run: Run, start: float) -> int | None:
     """The status that ends the loop before the next generation, or ``None`` to go on."""
     swarm = run.swarm
     if swarm.iteration >= job.iters:
@@ -295,7 +68,7 @@ def _stop_status(job: _Job, run: _Run, start: float) -> int | None:
     return None
 
 
-def _generation(job: _Job, run: _Run, evaluate: _Costs, elapsed0: float, start: float) -> float:
+def _generation(job: Job, run: Run, evaluate: _Costs, elapsed0: float, start: float) -> float:
     """One generation: ask, evaluate, tell, record. Returns the wall time of this call so far."""
     swarm = run.swarm
     inertia = swarm.inertia
@@ -324,8 +97,8 @@ def _generation(job: _Job, run: _Run, evaluate: _Costs, elapsed0: float, start: 
 
 
 def _save(
-    job: _Job,
-    run: _Run,
+    job: Job,
+    run: Run,
     fingerprint: dict[str, Any],
     settings: dict[str, Any],
     elapsed: float,
@@ -350,7 +123,7 @@ def _save(
     )
 
 
-def _notify(job: _Job, run: _Run, elapsed: float) -> bool:
+def _notify(job: Job, run: Run, elapsed: float) -> bool:
     """Calls the callback with the state so far; ``True`` when it asked to stop."""
     if job.callback is None:
         return False
@@ -375,8 +148,8 @@ def _notify(job: _Job, run: _Run, elapsed: float) -> bool:
 
 
 def _loop(
-    job: _Job,
-    run: _Run,
+    job: Job,
+    run: Run,
     evaluate: _Costs,
     fingerprint: dict[str, Any],
     settings: dict[str, Any],
@@ -414,7 +187,7 @@ def _loop(
     return status
 
 
-def _result(job: _Job, run: _Run, status: int, settings: dict[str, Any]) -> OptimizeResult:
+def _result(job: Job, run: Run, status: int, settings: dict[str, Any]) -> OptimizeResult:
     """The :class:`OptimizeResult` of a finished run (paper mode adds the tuned gain)."""
     swarm = run.swarm
     # At least one generation ran (fresh runs always do one; resumed ones did before).
@@ -564,17 +337,17 @@ def optimize(
         generation (pending executor tasks are cancelled where the executor allows).
     """
     # Validation first (before any work, so a typo fails fast), then the run.
-    job = _Job(
+    job = Job(
         n_particles=check_int(n_particles, "n_particles", 2, MAX_PARTICLES),
         iters=check_int(iters, "iters", 1, MAX_ITERS),
-        workers=_opt_int(workers, "workers", 1, MAX_WORKERS),
-        chunk_size=_opt_int(chunk_size, "chunk_size", 1),
-        max_stall=_opt_int(max_stall, "max_stall", 1),
+        workers=opt_int(workers, "workers", 1, MAX_WORKERS),
+        chunk_size=opt_int(chunk_size, "chunk_size", 1),
+        max_stall=opt_int(max_stall, "max_stall", 1),
         ftol=check_real(ftol, "ftol", low=0.0),
         max_time=None
         if max_time is None
         else check_real(max_time, "max_time", low=0.0, low_open=True),
-        consts=_check_consts(w0, inertia_decay, c1, c2, vmax_divisor),
+        consts=check_consts(w0, inertia_decay, c1, c2, vmax_divisor),
         callback=callback,
         executor=executor,
         checkpoint=None,
@@ -583,16 +356,17 @@ def optimize(
         progress=progress,
         certify=bool(certify),
     )
-    _check_hooks(callback, executor, resume, checkpoint, rng)
+    check_hooks(callback, executor, resume, checkpoint, rng)
     # The checkpoint path is checked before any work: a typo, a folder, a device or a
     # file that is not a checkpoint fails now, not after the first generation.
     job.checkpoint = None if checkpoint is None else check_checkpoint_path(checkpoint)
-    _set_problem(job, scenario, objective, bounds)
+    set_problem(job, scenario, objective, bounds)
+    set_certified(job)
     check_swarm_size(job.n_particles, int(job.box.shape[0]))
     robust = {"scenarios": scenarios, "uncertainty": uncertainty, "n_draws": n_draws}
-    _set_robust(job, {**robust, "aggregate": aggregate})
-    fingerprint, settings = _fingerprint(job), _settings(job)
-    run = _start(job, fingerprint)
+    set_robust(job, {**robust, "aggregate": aggregate})
+    fingerprint, settings = run_fingerprint(job), run_settings(job)
+    run = start_run(job, fingerprint)
     evaluate: Callable[[FloatArray], FloatArray] = evaluator(
         job.scenario, job.objective, job.workers, job.executor, job.chunk_size, job.n_particles
     )
