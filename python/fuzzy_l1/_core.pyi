@@ -19,6 +19,7 @@ __all__ = [
     "cost_batch",
     "simulate_models",
     "cost_matrix",
+    "cost_pairs",
     "cost",
     "project",
     "expr_eval",
@@ -345,6 +346,14 @@ def cost_matrix(
     models: list[Model], params: NDArray[np.float64], workers: int | None = None
 ) -> NDArray[np.float64]:
     """Costs of each row of ``params`` (P, 9) on each model: shape (P, M)."""
+
+def cost_pairs(
+    models: list[Model],
+    systems: list[FuzzySystem | None],
+    pairs: list[tuple[int, int]],
+    workers: int | None = None,
+) -> NDArray[np.float64]:
+    """Costs of ``systems[s]`` on ``models[m]`` for each pair ``(m, s)``: shape (n,)."""
 
 def project(lower: float, upper: float, eps: float, p: float, y: float) -> float: ...
 def paper_output_mfs(params: NDArray[np.float64] | list[float]) -> list[list[float]]:

@@ -1,5 +1,6 @@
-//! Many models in one call: the Monte Carlo evaluation and the robust fitness
-//! (particles × draws), with the interpreter lock released and Ctrl-C honoured.
+//! Many models in one call: the Monte Carlo evaluation, the robust fitness
+//! (particles × draws) and the costs of a population of fuzzy systems, with the
+//! interpreter lock released and Ctrl-C honoured.
 
 use std::sync::Arc;
 
@@ -186,9 +187,34 @@ pub(super) fn cost_matrix<'py>(
     Ok(PyArray1::from_vec(py, costs).reshape(shape)?.into_any())
 }
 
+/// Costs `J` of the runs `pairs[k] = (m, s)`: the fuzzy system `systems[s]` (None: the fixed
+/// gain) on `models[m]`, in order, on `workers` threads with the interpreter lock released.
+/// Shape `(len(pairs),)`; bit-identical for any thread count, and each entry equals
+/// `simulate` of its pair. Indices out of range raise `OutOfRangeError` naming the pair.
+#[pyfunction]
+#[pyo3(signature = (models, systems, pairs, workers=None))]
+pub(super) fn cost_pairs<'py>(
+    py: Python<'py>,
+    models: Vec<PyRef<'py, PyModel>>,
+    systems: Vec<Option<PyRef<'py, PyFuzzySystem>>>,
+    pairs: Vec<(usize, usize)>,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let ms = models_of(&models).into_py_result()?;
+    let gains: Vec<_> = systems.into_iter().map(schedule_of).collect();
+    let costs = run_interruptible(py, |cancel| {
+        let refs: Vec<&Model> = ms.iter().map(|m| m.as_ref()).collect();
+        batch::with_threads(workers, || {
+            batch_models::cost_pairs(&refs, &gains, &pairs, cancel)
+        })?
+    })?;
+    Ok(PyArray1::from_vec(py, costs))
+}
+
 /// Adds the many-model functions to the module `m`.
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate_models, m)?)?;
     m.add_function(wrap_pyfunction!(cost_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(cost_pairs, m)?)?;
     Ok(())
 }

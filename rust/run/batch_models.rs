@@ -5,12 +5,13 @@
 //! so the outputs are bit-identical for any thread count, and each one equals a single
 //! [`simulate`] call of its model.
 
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
+use super::batch::MAX_ROWS;
 use super::simulate::{simulate, SimOutcome};
-use crate::error::Result;
+use crate::error::{CoreError, Result};
 use crate::model::schedule::GainSchedule;
 use crate::model::Model;
 
@@ -44,6 +45,48 @@ pub fn cost_matrix(
         .with_max_len(1)
         .map(|k| {
             simulate(models[k % m], &gains[k / m], false, Some(cancel)).map(|o| o.metrics.cost)
+        })
+        .collect()
+}
+
+/// Costs `J` of the runs `pairs[k] = (m, g)`: schedule `gains[g]` on model `models[m]`, in
+/// order. A population of fuzzy systems in one call: every particle its own schedule, on
+/// one shared model, on its own model (tuned scenario parameters), or on each of a set of
+/// draws. An index out of range is an error naming the pair, before any run.
+pub fn cost_pairs(
+    models: &[&Model],
+    gains: &[GainSchedule],
+    pairs: &[(usize, usize)],
+    cancel: &AtomicBool,
+) -> Result<Vec<f64>> {
+    if pairs.len() > MAX_ROWS {
+        return Err(CoreError::OutOfRange {
+            field: "pairs".into(),
+            value: pairs.len() as f64,
+            allowed: format!("at most {MAX_ROWS} pairs"),
+        });
+    }
+    for (k, &(m, g)) in pairs.iter().enumerate() {
+        if m >= models.len() || g >= gains.len() {
+            return Err(CoreError::OutOfRange {
+                field: format!("pairs[{k}]"),
+                value: if m >= models.len() { m } else { g } as f64,
+                allowed: format!(
+                    "model index below {}, schedule index below {}",
+                    models.len(),
+                    gains.len()
+                ),
+            });
+        }
+    }
+    pairs
+        .par_iter()
+        .with_max_len(1)
+        .map(|&(m, g)| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(CoreError::Cancelled);
+            }
+            simulate(models[m], &gains[g], false, Some(cancel)).map(|o| o.metrics.cost)
         })
         .collect()
 }
@@ -83,5 +126,21 @@ mod tests {
             assert_eq!(mat[2 * i].to_bits(), ca[i].to_bits());
             assert_eq!(mat[2 * i + 1].to_bits(), cb[i].to_bits());
         }
+    }
+
+    #[test]
+    fn cost_pairs_equal_their_single_runs_and_check_indices() {
+        let (a, b) = (short(1), short(2));
+        let gains = paper_schedules(&[crate::fuzzy::PAPER_REFERENCE_PARAMS; 2]).unwrap();
+        let cancel = AtomicBool::new(false);
+        let pairs = [(1, 0), (0, 1), (0, 0)];
+        let costs = cost_pairs(&[&a, &b], &gains, &pairs, &cancel).unwrap();
+        let ms = [&a, &b];
+        for (c, &(m, g)) in costs.iter().zip(&pairs) {
+            let single = simulate(ms[m], &gains[g], false, None).unwrap();
+            assert_eq!(c.to_bits(), single.metrics.cost.to_bits());
+        }
+        let err = cost_pairs(&[&a], &gains, &[(0, 2)], &cancel).unwrap_err();
+        assert!(matches!(err, CoreError::OutOfRange { ref field, .. } if field == "pairs[0]"));
     }
 }

@@ -61,6 +61,8 @@ class Job:
     seed: int | None = None
     certify: bool = False
     k_range: tuple[float, float] | None = None
+    method: str = "pso"
+    options: dict[str, Any] = field(default_factory=dict)
 
 
 def check_consts(
@@ -123,4 +125,9 @@ def settings(job: Job) -> dict[str, Any]:
     )
     if job.k_range is not None:
         out["certify"] = list(job.k_range)
+    if job.method != "pso":
+        out.update(method=job.method, options=dict(job.options))
+    paths = getattr(job.objective, "coords", None)
+    if paths is not None:
+        out["params"] = {c.path: [c.low, c.high] for c in paths}
     return out

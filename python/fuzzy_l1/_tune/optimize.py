@@ -17,7 +17,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -27,12 +27,15 @@ from .._checks import FloatArray, check_int, check_real
 from .._limits import MAX_ITERS, MAX_PARTICLES, MAX_WORKERS
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.paper import paper_output_mfs
+from ..errors import ConfigError
 from .certify import certified_objective
 from .checkpoint import check_checkpoint_path, save_checkpoint
 from .evaluate import Objective, evaluator
 from .job import Job, check_consts, check_hooks, opt_int
 from .job import fingerprint as run_fingerprint
 from .job import settings as run_settings
+from .methods import Outcome, check_options, run_cmaes, run_de
+from .path_problem import PathProblem
 from .problem import set_problem
 from .pso import check_swarm_size
 from .result import OptimizeResult
@@ -125,19 +128,35 @@ def _save(
 
 def _notify(job: Job, run: Run, elapsed: float) -> bool:
     """Calls the callback with the state so far; ``True`` when it asked to stop."""
+    swarm = run.swarm
+    assert swarm.best_x is not None
+    state = Outcome(
+        swarm.best_x,
+        swarm.best_cost,
+        swarm.iteration,
+        run.nfev,
+        0,
+        run.history,
+        run.population,
+        run.population_costs,
+    )
+    return _notify_state(job, state, elapsed)
+
+
+def _notify_state(job: Job, state: Outcome, elapsed: float) -> bool:
+    """The callback of any search: ``True`` when it raised ``StopIteration``."""
     if job.callback is None:
         return False
-    swarm = run.swarm
-    assert swarm.best_x is not None and run.population is not None
-    assert run.population_costs is not None
+    assert state.best_x is not None and state.population is not None
+    assert state.population_costs is not None
     info = OptimizeResult(
-        x=swarm.best_x.copy(),
-        fun=swarm.best_cost,
-        nit=swarm.iteration,
-        nfev=run.nfev,
-        population=run.population.copy(),  # copies: the callback may scribble on them
-        population_costs=run.population_costs.copy(),
-        history=list(run.history),
+        x=state.best_x.copy(),
+        fun=state.best_cost,
+        nit=state.nit,
+        nfev=state.nfev,
+        population=state.population.copy(),  # copies: the callback may scribble on them
+        population_costs=state.population_costs.copy(),
+        history=list(state.history),
         elapsed=elapsed,
     )
     try:
@@ -145,6 +164,24 @@ def _notify(job: Job, run: Run, elapsed: float) -> bool:
     except StopIteration:
         return True
     return False
+
+
+def _search(
+    job: Job, evaluate: Callable[[FloatArray], FloatArray], settings: dict[str, Any]
+) -> OptimizeResult:
+    """A CMA-ES or differential-evolution run (no checkpoints: their state is the
+    method's own)."""
+    start = time.perf_counter()
+
+    def notify(state: Outcome, elapsed: float) -> bool:
+        return _notify_state(job, state, elapsed)
+
+    if job.method == "cmaes":
+        x0 = job.objective.start if isinstance(job.objective, PathProblem) else None
+        out = run_cmaes(job, evaluate, job.options, x0, notify)
+    else:
+        out = run_de(job, evaluate, job.options, notify)
+    return _final(job, out, settings, time.perf_counter() - start)
 
 
 def _loop(
@@ -192,31 +229,51 @@ def _result(job: Job, run: Run, status: int, settings: dict[str, Any]) -> Optimi
     swarm = run.swarm
     # At least one generation ran (fresh runs always do one; resumed ones did before).
     assert swarm.best_x is not None and run.population is not None
-    best_x = swarm.best_x.copy()
+    outcome = Outcome(
+        swarm.best_x.copy(),
+        swarm.best_cost,
+        swarm.iteration,
+        run.nfev,
+        status,
+        run.history,
+        run.population,
+        run.population_costs,
+    )
+    return _final(job, outcome, settings, run.elapsed)
+
+
+def _final(job: Job, out: Outcome, settings: dict[str, Any], elapsed: float) -> OptimizeResult:
+    """The :class:`OptimizeResult` of a finished search: the paper problem adds the tuned
+    gain and its output sets, the named paths the tuned gain and scenario."""
+    assert out.best_x is not None
+    best_x, status, scenario = out.best_x, out.status, job.scenario
     gain = output_mfs = None
     if job.problem in ("paper", "robust"):
         gain = FuzzyGain.paper(best_x)
         output_mfs = np.asarray(paper_output_mfs(best_x), dtype=np.float64)
+    elif isinstance(job.objective, PathProblem):
+        gain = job.objective.decode_gain(best_x)
+        scenario = job.objective.decode_scenario(best_x)
     return OptimizeResult(
         x=best_x,
-        fun=swarm.best_cost,
-        nit=swarm.iteration,
-        nfev=run.nfev,
+        fun=out.best_cost,
+        nit=out.nit,
+        nfev=out.nfev,
         success=True,
         status=status,
         message=_MESSAGES[status],
-        history=run.history,
-        population=run.population,
-        population_costs=run.population_costs,
+        history=out.history,
+        population=out.population,
+        population_costs=out.population_costs,
         problem=job.problem,
         gain=gain,
         output_mfs=output_mfs,
-        scenario=job.scenario,
+        scenario=scenario,
         # The scheme the costs came from (RK4 where the multirate scheme falls back).
         integrator=getattr(getattr(job.scenario, "model", None), "integrator", None),
         integrator_note=getattr(getattr(job.scenario, "model", None), "integrator_note", None),
         settings=settings,
-        elapsed=run.elapsed,
+        elapsed=elapsed,
     )
 
 
@@ -242,6 +299,10 @@ def optimize(
     c2: float = 2.0,
     vmax_divisor: float = 10.0,
     objective: Objective | None = None,
+    gain: Any = None,
+    params: Mapping[str, Any] | None = None,
+    method: str = "pso",
+    options: dict[str, Any] | None = None,
     chunk_size: int | None = None,
     scenarios: list[Any] | None = None,
     uncertainty: Any = None,
@@ -360,17 +421,24 @@ def optimize(
     # The checkpoint path is checked before any work: a typo, a folder, a device or a
     # file that is not a checkpoint fails now, not after the first generation.
     job.checkpoint = None if checkpoint is None else check_checkpoint_path(checkpoint)
-    set_problem(job, scenario, objective, bounds)
+    set_problem(job, scenario, objective, bounds, gain, params)
     set_certified(job)
     check_swarm_size(job.n_particles, int(job.box.shape[0]))
+    job.options = check_options(method, options, int(job.box.shape[0]), job.n_particles)
+    job.method = method
+    if method != "pso" and checkpoint is not None:
+        raise ConfigError(f"checkpoint: only with method='pso', not {method!r}", "checkpoint")
     robust = {"scenarios": scenarios, "uncertainty": uncertainty, "n_draws": n_draws}
     set_robust(job, {**robust, "aggregate": aggregate})
     fingerprint, settings = run_fingerprint(job), run_settings(job)
-    run = start_run(job, fingerprint)
+    run = start_run(job, fingerprint) if job.method == "pso" else None
     evaluate: Callable[[FloatArray], FloatArray] = evaluator(
         job.scenario, job.objective, job.workers, job.executor, job.chunk_size, job.n_particles
     )
     if job.k_range is not None:
         evaluate = certified_objective(evaluate, job.k_range)
+    if job.method != "pso":
+        return _search(job, evaluate, settings)
+    assert run is not None
     status = _loop(job, run, evaluate, fingerprint, settings)
     return _result(job, run, status, settings)

@@ -3,11 +3,13 @@ set of scenarios) and certified (rows kept inside the certified gain range)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from ..errors import ConfigError
 from .certify import certified_gain_range
 from .job import Job
+from .path_problem import PathProblem
 from .robust import robust_cost
 
 __all__ = ["set_certified", "set_robust"]
@@ -32,7 +34,12 @@ def set_robust(job: Job, robust: dict[str, Any]) -> None:
         if robust["n_draws"] is not None:
             raise ConfigError("n_draws: only with uncertainty=", "n_draws")
         return
-    if job.objective is not None:
+    if job.problem == "objective":
         raise ConfigError("scenarios=/uncertainty= cannot be combined with objective=", "objective")
-    job.objective = robust_cost(job.scenario, rng=job.rng, workers=job.workers, **robust)
+    cost = robust_cost(job.scenario, rng=job.rng, workers=job.workers, **robust)
+    if isinstance(job.objective, PathProblem):
+        # The named paths over the draw set: each row's numbers set on every draw.
+        job.objective = replace(job.objective, draws=cost.scenarios, aggregate=cost.aggregate)
+        return
+    job.objective = cost
     job.problem = "robust"
