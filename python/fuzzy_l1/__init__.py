@@ -52,6 +52,7 @@ from ._simulation import SimResult, cost_batch, simulate
 from ._tune.optimize import optimize
 from ._tune.pso import ParticleSwarm
 from ._tune.result import OptimizeResult
+from ._tune.tunable import tunable
 from .errors import (
     CheckpointError,
     ConfigError,
@@ -118,6 +119,7 @@ __all__ = [
     "load_experiment",
     "monte_carlo",
     "optimize",
+    "tunable",
     "paper_case_path",
     "paper_output_mfs",
     "paper_scenario",
