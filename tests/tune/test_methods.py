@@ -20,7 +20,15 @@ METHODS = ("pso", "cmaes", "de")
 @pytest.mark.parametrize("method", METHODS)
 def test_sphere_minimum_is_found(method):
     box = [[-2.0, 3.0]] * 4
-    res = optimize(objective=sphere, bounds=box, n_particles=20, iters=120, rng=5, method=method, progress=False)
+    res = optimize(
+        objective=sphere,
+        bounds=box,
+        n_particles=20,
+        iters=120,
+        rng=5,
+        method=method,
+        progress=False,
+    )
     assert res.fun < 1e-6 and np.max(np.abs(res.x)) < 1e-3
     assert res.nfev == res.nit * 20 and res.nit == len(res.history)
     assert res.history[-1]["best"] == res.fun
@@ -28,7 +36,15 @@ def test_sphere_minimum_is_found(method):
 
 @pytest.mark.parametrize("method", ("cmaes", "de"))
 def test_rosenbrock_minimum_is_found(method):
-    res = optimize(objective=rosenbrock, bounds=[[-2.0, 2.0]] * 3, n_particles=24, iters=400, rng=2, method=method, progress=False)
+    res = optimize(
+        objective=rosenbrock,
+        bounds=[[-2.0, 2.0]] * 3,
+        n_particles=24,
+        iters=400,
+        rng=2,
+        method=method,
+        progress=False,
+    )
     assert res.fun < 1e-6 and np.allclose(res.x, 1.0, atol=1e-2)
 
 
@@ -55,7 +71,16 @@ def test_callback_stop_and_max_stall(method):
         if info.nit == 3:
             raise StopIteration
 
-    res = optimize(objective=sphere, bounds=[[-1, 1]] * 3, n_particles=8, iters=50, rng=1, method=method, callback=cb, progress=False)
+    res = optimize(
+        objective=sphere,
+        bounds=[[-1, 1]] * 3,
+        n_particles=8,
+        iters=50,
+        rng=1,
+        method=method,
+        callback=cb,
+        progress=False,
+    )
     assert res.status == 2 and res.nit == 3 and seen == [1, 2, 3]
 
 
@@ -73,11 +98,20 @@ def test_callback_stop_and_max_stall(method):
 )
 def test_bad_method_or_option_names_it(kw, field):
     with pytest.raises(ConfigError) as e:
-        optimize(objective=sphere, bounds=[[-1, 1]] * 3, n_particles=8, iters=2, progress=False, **kw)
+        optimize(
+            objective=sphere, bounds=[[-1, 1]] * 3, n_particles=8, iters=2, progress=False, **kw
+        )
     assert e.value.field == field
 
 
 def test_checkpoints_are_pso_only(tmp_path):
     with pytest.raises(ConfigError) as e:
-        optimize(objective=sphere, bounds=[[-1, 1]] * 3, iters=2, method="de", checkpoint=tmp_path / "c", progress=False)
+        optimize(
+            objective=sphere,
+            bounds=[[-1, 1]] * 3,
+            iters=2,
+            method="de",
+            checkpoint=tmp_path / "c",
+            progress=False,
+        )
     assert e.value.field == "checkpoint"

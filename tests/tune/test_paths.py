@@ -73,7 +73,11 @@ def test_general_system_paths_and_determinism_across_workers(short):
 
 
 def test_scenario_paths_reach_the_result_scenario(short):
-    params = {"schedule.k_fixed": (10.0, 30.0), "l1.filter_num[0]": (0.5, 2.0), "gain.kp": (0.05, 0.2)}
+    params = {
+        "schedule.k_fixed": (10.0, 30.0),
+        "l1.filter_num[0]": (0.5, 2.0),
+        "gain.kp": (0.05, 0.2),
+    }
     res = _run(short, params=params)
     assert res.problem == "paths"
     assert res.scenario.schedule.k_fixed == res.x[0]
@@ -85,7 +89,9 @@ def test_scenario_paths_reach_the_result_scenario(short):
 def test_invalid_scenario_rows_cost_a_finite_penalty(short):
     # omega_a of the input lag must be > 0: the box reaches invalid values.
     prob = PathProblem(
-        short, FuzzyGain.paper(), tuple(resolve({"plant.input_channel.omega_a": (-1.0, 80.0)}, FuzzyGain.paper(), short))
+        short,
+        FuzzyGain.paper(),
+        tuple(resolve({"plant.input_channel.omega_a": (-1.0, 80.0)}, FuzzyGain.paper(), short)),
     )
     costs = prob(np.array([[-0.5], [75.0]]))
     assert costs[0] == INVALID_SCENARIO_COST and np.isfinite(costs[1]) and costs[1] < 1e6
@@ -94,8 +100,12 @@ def test_invalid_scenario_rows_cost_a_finite_penalty(short):
 def test_robust_paths_aggregate_over_draws(short):
     unc = Uncertainty({"plant.input_channel.gain": flr.Uniform(0.8, 1.2)})
     params = {'gain.output.terms["S"].params[1]': (1.0, 6.0)}
-    res = _run(short, gain=FuzzyGain.paper(), params=params, uncertainty=unc, n_draws=3, aggregate="max")
-    draws = unc.sample(short, 3, np.random.default_rng(np.random.SeedSequence(11, spawn_key=(1,)))).scenarios
+    res = _run(
+        short, gain=FuzzyGain.paper(), params=params, uncertainty=unc, n_draws=3, aggregate="max"
+    )
+    draws = unc.sample(
+        short, 3, np.random.default_rng(np.random.SeedSequence(11, spawn_key=(1,)))
+    ).scenarios
     worst = max(fl.simulate(s, res.gain).cost for s in draws)
     assert res.fun == worst
 
@@ -103,13 +113,44 @@ def test_robust_paths_aggregate_over_draws(short):
 def test_checkpoint_fingerprint_covers_the_paths(short, tmp_path):
     ck = tmp_path / "run.ckpt"
     a = {'gain.output.terms["S"].params[1]': (1.0, 6.0)}
-    optimize(short, n_particles=4, iters=1, rng=1, progress=False, gain=FuzzyGain.paper(), params=a, checkpoint=ck)
-    resumed = optimize(short, n_particles=4, iters=2, rng=1, progress=False, gain=FuzzyGain.paper(), params=a, checkpoint=ck, resume=True)
-    fresh = optimize(short, n_particles=4, iters=2, rng=1, progress=False, gain=FuzzyGain.paper(), params=a)
+    optimize(
+        short,
+        n_particles=4,
+        iters=1,
+        rng=1,
+        progress=False,
+        gain=FuzzyGain.paper(),
+        params=a,
+        checkpoint=ck,
+    )
+    resumed = optimize(
+        short,
+        n_particles=4,
+        iters=2,
+        rng=1,
+        progress=False,
+        gain=FuzzyGain.paper(),
+        params=a,
+        checkpoint=ck,
+        resume=True,
+    )
+    fresh = optimize(
+        short, n_particles=4, iters=2, rng=1, progress=False, gain=FuzzyGain.paper(), params=a
+    )
     assert resumed.x.tobytes() == fresh.x.tobytes()
     b = {'gain.output.terms["S"].params[1]': (1.0, 5.0)}
     with pytest.raises(fl.errors.CheckpointError):
-        optimize(short, n_particles=4, iters=2, rng=1, progress=False, gain=FuzzyGain.paper(), params=b, checkpoint=ck, resume=True)
+        optimize(
+            short,
+            n_particles=4,
+            iters=2,
+            rng=1,
+            progress=False,
+            gain=FuzzyGain.paper(),
+            params=b,
+            checkpoint=ck,
+            resume=True,
+        )
 
 
 def test_gain_from_a_file(short, tmp_path):
@@ -126,14 +167,38 @@ def test_gain_from_a_file(short, tmp_path):
 @pytest.mark.parametrize(
     ("params", "error", "field"),
     [
-        ({"gain.output.terms[\"S\"].params[3]": (1, 2)}, OutOfRangeError, 'gain.output.terms["S"].params[3]'),
-        ({"gain.output.terms[\"XX\"].params[1]": (1, 2)}, ConfigError, 'gain.output.terms["XX"].params[1]'),
+        (
+            {'gain.output.terms["S"].params[3]': (1, 2)},
+            OutOfRangeError,
+            'gain.output.terms["S"].params[3]',
+        ),
+        (
+            {'gain.output.terms["XX"].params[1]': (1, 2)},
+            ConfigError,
+            'gain.output.terms["XX"].params[1]',
+        ),
         ({"gain.rules[25].weight": (0, 1)}, OutOfRangeError, "gain.rules[25].weight"),
-        ({"gain.inputs[2].terms[0].params": (0, 1)}, OutOfRangeError, "gain.inputs[2].terms[0].params"),
-        ({"gain.output.terms[\"S\"].params[1]": (-1, 2)}, OutOfRangeError, 'gain.output.terms["S"].params[1]'),
-        ({"gain.output.terms[\"S\"].params[1]": (3, 2)}, OutOfRangeError, 'gain.output.terms["S"].params[1]'),
-        ({"gain.output.terms[\"S\"].params[1]": (float("nan"), 2)}, NonFiniteError, 'gain.output.terms["S"].params[1]'),
-        ({"gain.output.terms[\"S\"].params": [(1, 2)]}, ShapeError, 'gain.output.terms["S"].params'),
+        (
+            {"gain.inputs[2].terms[0].params": (0, 1)},
+            OutOfRangeError,
+            "gain.inputs[2].terms[0].params",
+        ),
+        (
+            {'gain.output.terms["S"].params[1]': (-1, 2)},
+            OutOfRangeError,
+            'gain.output.terms["S"].params[1]',
+        ),
+        (
+            {'gain.output.terms["S"].params[1]': (3, 2)},
+            OutOfRangeError,
+            'gain.output.terms["S"].params[1]',
+        ),
+        (
+            {'gain.output.terms["S"].params[1]': (float("nan"), 2)},
+            NonFiniteError,
+            'gain.output.terms["S"].params[1]',
+        ),
+        ({'gain.output.terms["S"].params': [(1, 2)]}, ShapeError, 'gain.output.terms["S"].params'),
         ({"schedule.nope": (0, 1)}, ConfigError, "schedule.nope"),
         ({"plant.input_channel.kind": (0, 1)}, ConfigError, "plant.input_channel.kind"),
         ({"l1.filter_num[4]": (0, 1)}, OutOfRangeError, "l1.filter_num[4]"),

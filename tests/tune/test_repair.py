@@ -19,7 +19,12 @@ N_POINTS = 10_000
 def _box(kind: str) -> np.ndarray:
     """Bounds of each parameter by its role: positions over the universe, scales over
     (0.05, 2], slopes over [-8, 8], levels over [0, 1]."""
-    role_box = {"position": UNIVERSE, "scale": (0.05, 2.0), "slope": (-8.0, 8.0), "level": (0.0, 1.0)}
+    role_box = {
+        "position": UNIVERSE,
+        "scale": (0.05, 2.0),
+        "slope": (-8.0, 8.0),
+        "level": (0.0, 1.0),
+    }
     return np.array([role_box[r] for r in ROLES[kind].roles])
 
 
@@ -62,7 +67,7 @@ def test_box_points_map_to_valid_sets_in_the_universe(kind):
 def _valid_fast(kind: str, q: tuple[float, ...]) -> bool:
     """The engine's rules for each shape, restated (checked against the engine above)."""
     if kind in ("triangle", "trapezoid"):
-        return all(a <= b for a, b in zip(q, q[1:])) and q[0] < q[-1]
+        return all(a <= b for a, b in zip(q, q[1:], strict=False)) and q[0] < q[-1]
     if kind == "pimf":
         return q[0] < q[1] <= q[2] < q[3]
     if kind in ("smf", "zmf"):

@@ -15,6 +15,7 @@ Examples::
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
     fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
     fuzzy-l1 simulate --case 1 --fis flc.fis       # a MATLAB/Octave Mamdani FLC
+    fuzzy-l1 tune flc.fis --tune outputs,inputs --method cmaes --out tuned.fis   # docs/OPTIMIZE.md
 
 Your own plant (scenario files, docs/SCENARIO_FILES.md):
 
@@ -53,6 +54,7 @@ from .._tune.result import check_result_path
 from ..errors import ConfigError, FuzzyL1Error, OutputError
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .cli_robust import add_montecarlo, add_robust_options, cmd_montecarlo, uncertainty_of
+from .cli_tune import add_tune, cmd_tune
 from .reproduce import reproduce
 
 __all__ = ["main", "build_parser"]
@@ -132,6 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--scheduler", default=None, help="dask scheduler address")
     opt.add_argument("--no-progress", action="store_true")
     add_robust_options(opt)
+    add_tune(sub)
     add_montecarlo(sub, _add_case)
 
     _add_analyze(sub)
@@ -432,6 +435,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers["analyze"] = _cmd_analyze
     handlers["export"] = _cmd_export
     handlers["montecarlo"] = _cmd_montecarlo
+    handlers["tune"] = cmd_tune
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -89,7 +89,9 @@ class PathProblem:
             if c.target == "scenario"
         }
 
-    def decode_scenario(self, x: Sequence[float] | FloatArray, base: Scenario | None = None) -> Scenario:
+    def decode_scenario(
+        self, x: Sequence[float] | FloatArray, base: Scenario | None = None
+    ) -> Scenario:
         """``base`` (default: the problem's scenario) with the row's scenario numbers set;
         an invalid result raises :class:`~fuzzy_l1.errors.DrawError` naming the path."""
         base = self.scenario if base is None else base

@@ -119,6 +119,27 @@ class OptimizeResult(dict[str, Any]):
     def _rebuild_gain(self) -> FuzzyGain:
         return FuzzyGain.paper(np.asarray(self["x"], dtype=np.float64))
 
+    # ------------------------------------------------------------------ files
+    def write_gain(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
+        """Writes the tuned gain schedule as a MATLAB/Octave ``.fis`` or fuzzylite ``.fll``
+        file (by the suffix; refuses to replace a file unless ``overwrite``)."""
+        gain = self.get("gain") if self.get("problem") != "paper" else self.gain
+        if gain is None:
+            raise ConfigError("gain: this result has no tuned fuzzy system", "gain")
+        suffix = Path(path).suffix.lower()
+        if suffix not in (".fis", ".fll"):
+            raise ConfigError(f"{os.fspath(path)!r}: expected a .fis or .fll file", "out")
+        getattr(gain, f"to_{suffix[1:]}")(path, overwrite)
+
+    def write_scenario(self, path: str | os.PathLike[str]) -> str:
+        """Writes the tuned scenario (with any tuned scenario numbers set) as TOML; returns
+        the text (``Scenario.from_toml`` of it gives an equal scenario)."""
+        scenario = self.get("scenario")
+        if scenario is None or not hasattr(scenario, "to_toml"):
+            raise ConfigError("scenario: this result has no scenario", "scenario")
+        text: str = scenario.to_toml(path)
+        return text
+
     # ------------------------------------------------------------------ JSON
     def to_dict(self) -> dict[str, Any]:
         """A JSON-friendly plain dict (arrays as lists; ``gain`` dropped, it is rebuilt
