@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -64,23 +64,57 @@ class PathProblem:
         """The ``(D,)`` current values (those of the given gain and scenario)."""
         return np.array([c.value for c in self.coords], dtype=np.float64)
 
-    def decode_gain(self, x: Sequence[float] | FloatArray) -> FuzzyGain | None:
-        """The gain schedule of the row ``x``: a valid system for every row of the box."""
+    def _parts(
+        self, x: Sequence[float] | FloatArray
+    ) -> tuple[FuzzyGain | None, list[tuple[Coord, float]], bool]:
+        """The row's gain before its general changes (the paper family's own parameters
+        set), those changes, and whether the paper family was set."""
         gain = self.gain
         tuned = [(c, float(v)) for c, v in zip(self.coords, x, strict=True)]
         paper = [(c, v) for c, v in tuned if c.target == "paper"]
         general = [(c, v) for c, v in tuned if c.target in ("term", "weight")]
-        if gain is None or not (paper or general):
-            return gain
-        if paper:
+        if gain is not None and paper:
             assert gain.params is not None
             p = np.array(gain.params, dtype=np.float64)
             for c, v in paper:
                 p[c.index] = v
             gain = FuzzyGain.paper(p)
-            if not general:
-                return gain
-        return _rebuilt(gain, general, repair_output=bool(paper))
+        return gain, general, bool(paper)
+
+    def decode_gain(self, x: Sequence[float] | FloatArray) -> FuzzyGain | None:
+        """The gain schedule of the row ``x``: a valid system for every row of the box."""
+        gain, general, paper = self._parts(x)
+        if gain is None or not general:
+            return gain
+        terms, weights = _tuned_terms(gain, general, paper)
+        variables = [
+            FuzzyVariable(v.name, v.universe, tuple(Term(*t) for t in ts))
+            for v, ts in zip((*gain.inputs, gain.output), terms, strict=True)
+        ]
+        rules = [replace(r, weight=w) for r, w in zip(gain.rules, weights, strict=True)]
+        return FuzzyGain(variables[:-1], variables[-1], rules, **gain.operators)
+
+    def _system(self, x: FloatArray, layout: list[Any]) -> Any:
+        """The compiled system of the row ``x`` (the same as ``decode_gain(x).system``),
+        built straight from the plain layout: the rule indices do not change from row to
+        row, so they are looked up once per population (``layout``)."""
+        gain, general, paper = self._parts(x)
+        if gain is None or not general:
+            return None if gain is None else gain.system
+        terms, weights = _tuned_terms(gain, general, paper)
+        specs = [
+            cast(
+                "_core.VariableSpec",
+                {
+                    "name": v.name,
+                    "universe": list(v.universe),
+                    "terms": [(a, b, list(p)) for a, b, p in ts],
+                },
+            )
+            for v, ts in zip((*gain.inputs, gain.output), terms, strict=True)
+        ]
+        rules = [(a, c, w) for (a, c), w in zip(layout[0], weights, strict=True)]
+        return _core.FuzzySystem(specs[:-1], specs[-1], rules, logic=layout[1], **gain.operators)
 
     def _values(self, x: Sequence[float] | FloatArray) -> dict[str, float]:
         return {
@@ -120,10 +154,11 @@ class PathProblem:
 
     def __call__(self, params: FloatArray) -> FloatArray:
         rows = np.asarray(params, dtype=np.float64)
-        if any(c.target != "scenario" for c in self.coords):
-            systems = [_system(self.decode_gain(r)) for r in rows]
+        if self.gain is not None and any(c.target != "scenario" for c in self.coords):
+            layout = _layout(self.gain)
+            systems = [self._system(r, layout) for r in rows]
         else:
-            systems = [_system(self.gain)] * len(rows)
+            systems = [None if self.gain is None else self.gain.system] * len(rows)
         models, pairs, bad = self._runs(rows)
         n_draws = 1 if self.draws is None else len(self.draws)
         flat = np.full(len(rows) * n_draws, INVALID_SCENARIO_COST)
@@ -148,31 +183,43 @@ class PathProblem:
         }
 
 
-def _rebuilt(gain: FuzzyGain, tuned: list[tuple[Coord, float]], repair_output: bool) -> FuzzyGain:
-    """``gain`` with the tuned membership parameters and rule weights set, every changed
-    term repaired into a valid set (with ``repair_output`` every output term too: the
-    paper family's own sets, which its box lets touch, e.g. a zero-width VL)."""
+def _layout(gain: FuzzyGain) -> list[Any]:
+    """The core's rule layout of ``gain``: ``(antecedent indices, consequent index)`` per
+    rule, and the connectives and negations."""
+    labels = [[t.label for t in v.terms] for v in gain.inputs]
+    out = [t.label for t in gain.output.terms]
+    rules = [
+        (
+            [None if a is None else labels[i].index(a) for i, a in enumerate(r.antecedents)],
+            out.index(r.consequent),
+        )
+        for r in gain.rules
+    ]
+    logic = [(r.connective, [bool(n) for n in r.negated]) for r in gain.rules]
+    return [rules, logic]
+
+
+def _tuned_terms(
+    gain: FuzzyGain, tuned: list[tuple[Coord, float]], repair_output: bool
+) -> tuple[list[list[tuple[str, str, tuple[float, ...]]]], list[float]]:
+    """The terms of every variable (inputs, then the output) as ``(label, kind, params)``
+    and the rule weights, with the tuned numbers set and every changed term repaired into
+    a valid set (with ``repair_output`` every output term too: the paper family's own
+    sets, which its box lets touch, e.g. a zero-width VL)."""
     variables = [*gain.inputs, gain.output]
+    terms = [[(t.label, t.kind, t.params) for t in v.terms] for v in variables]
     values: dict[tuple[int, int], list[float]] = {}
     if repair_output:
         for t, term in enumerate(gain.output.terms):
             values[(len(variables) - 1, t)] = list(term.params)
-    rules = list(gain.rules)
+    weights = [float(r.weight) for r in gain.rules]
     for c, v in tuned:
         if c.target == "weight":
-            rules[c.index] = replace(rules[c.index], weight=v)
+            weights[c.index] = v
             continue
         vi = c.var if c.var >= 0 else len(variables) - 1
         values.setdefault((vi, c.term), list(variables[vi].terms[c.term].params))[c.index] = v
     for (vi, ti), params in values.items():
-        var = variables[vi]
-        term = var.terms[ti]
-        fixed = Term(term.label, term.kind, repair(term.kind, params, var.universe))
-        variables[vi] = FuzzyVariable(
-            var.name, var.universe, var.terms[:ti] + (fixed,) + var.terms[ti + 1 :]
-        )
-    return FuzzyGain(variables[:-1], variables[-1], rules, **gain.operators)
-
-
-def _system(gain: FuzzyGain | None) -> Any:
-    return None if gain is None else gain.system
+        label, kind, _ = terms[vi][ti]
+        terms[vi][ti] = (label, kind, repair(kind, params, variables[vi].universe))
+    return terms, weights
