@@ -221,3 +221,15 @@ def test_bounds_and_objective_do_not_mix_with_params(short):
         optimize(objective=lambda x: x[:, 0], bounds=[[0, 1]], params=PAPER_PATHS, progress=False)
     with pytest.raises(ConfigError, match="gain"):
         optimize(short, gain=3, progress=False)
+
+
+def test_general_rows_compiled_from_the_layout_equal_their_decoded_gains(short):
+    gain = FuzzyGain.paper()
+    params = tunable(gain, inputs=True, outputs=True, rules=True)
+    params.pop(next(k for k in params if k.startswith("gain.params")))  # mix paper + general
+    prob = PathProblem(short, gain, tuple(resolve(params, gain, short)), workers=2)
+    rng = np.random.default_rng(8)
+    box = prob.box
+    rows = box[:, 0] + rng.random((3, len(box))) * (box[:, 1] - box[:, 0])
+    for row, c in zip(rows, prob(rows), strict=True):
+        assert fl.simulate(short, prob.decode_gain(row)).cost == c
