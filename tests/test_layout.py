@@ -14,7 +14,7 @@ SOURCES = sorted(PACKAGE.rglob("*.py"))
 #: Longest function body in lines, its docstring not counted.
 MAX_BODY = 80
 #: Imported on first use only, so that the package works without them.
-LAZY = ("matplotlib", "dask", "tqdm", "pandas")
+LAZY = ("matplotlib", "dask", "tqdm", "pandas", "cmaes", "scipy")
 
 
 def _functions(tree: ast.AST):

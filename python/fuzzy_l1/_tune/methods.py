@@ -2,7 +2,8 @@
 ``cmaes`` package's ask/tell, bounded) and differential evolution (scipy's
 ``differential_evolution``, ``vectorized=True``: one evaluation call per generation).
 
-Both see the whole population of a generation at once, as the swarm does, so a
+Both packages are optional extras, imported only when their method is asked for. Both
+see the whole population of a generation at once, as the swarm does, so a
 generation is one core call; both draw their randomness from a seed taken from ``rng``
 (the same seed gives the same run for any number of workers, since each row's cost does
 not depend on the others). CMA-ES searches the unit cube mapped affinely onto the box (one
@@ -12,6 +13,7 @@ step size suits every parameter whatever its units) and starts from the given sy
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import time
 from collections.abc import Callable
@@ -24,15 +26,6 @@ import numpy as np
 from .._checks import FloatArray
 from ..errors import ConfigError
 from .job import Job
-
-try:  # optional extras: fuzzy_l1[cmaes], fuzzy_l1[scipy]
-    import cmaes
-except ImportError:  # pragma: no cover - exercised where the extra is absent
-    cmaes = None
-try:
-    from scipy import optimize as scipy_optimize
-except ImportError:  # pragma: no cover
-    scipy_optimize = None
 
 __all__ = ["METHODS", "Outcome", "check_options", "run_cmaes", "run_de"]
 
@@ -67,12 +60,12 @@ def check_options(method: Any, options: Any, dims: int, n_particles: int) -> dic
         types, ok, what = spec
         if isinstance(value, bool) or not isinstance(value, types) or not ok(value):
             raise ConfigError(f"options.{name}: expected {what}, got {value!r}", f"options.{name}")
-    if method == "cmaes" and cmaes is None:
+    package = {"cmaes": "cmaes", "de": "scipy"}.get(method)
+    if package is not None and importlib.util.find_spec(package) is None:
         raise ConfigError(
-            "method='cmaes' needs the cmaes package (pip install fuzzy_l1[cmaes])", "method"
+            f"method={method!r} needs the {package} package (pip install fuzzy_l1[{package}])",
+            "method",
         )
-    if method == "de" and scipy_optimize is None:
-        raise ConfigError("method='de' needs scipy (pip install fuzzy_l1[scipy])", "method")
     if method == "cmaes" and dims < 2:
         raise ConfigError("method='cmaes' needs at least 2 parameters", "method")
     if method == "de" and n_particles < 5:
@@ -153,6 +146,8 @@ def run_cmaes(
 ) -> Outcome:
     """CMA-ES over ``job.box`` with population ``job.n_particles`` for ``job.iters``
     generations (or until a stop condition)."""
+    import cmaes  # optional and slow to import: only when asked for
+
     lo, width = job.box[:, 0], job.box[:, 1] - job.box[:, 0]
     dims = len(lo)
     mean = np.full(dims, 0.5) if x0 is None else np.clip((x0 - lo) / width, 0.0, 1.0)
@@ -184,6 +179,8 @@ def run_de(
     """scipy's differential evolution over ``job.box``: a population of
     ``job.n_particles`` rows drawn uniformly from the box, ``job.iters`` generations
     counting the first (``maxiter = iters - 1``), no polishing, no tolerance stop."""
+    from scipy import optimize as scipy_optimize  # optional: only when asked for
+
     seed = _seed(job.rng)
     gen = np.random.default_rng(seed)
     lo, width = job.box[:, 0], job.box[:, 1] - job.box[:, 0]
