@@ -1,3 +1,5 @@
-"""The tuning layer: the ask/tell swarm (``pso``), population costs (``evaluate``),
-checkpoints (``checkpoint``), the result type (``result``) and the driver
-(``optimize``)."""
+"""The tuning layer: the ask/tell swarm (``pso``), the other methods (``methods``),
+population costs (``evaluate``), named paths and valid sets (``paths``, ``repair``,
+``path_problem``, ``tunable``), checkpoints (``checkpoint``), the result type
+(``result``), the problem set-ups (``job``, ``problem``, ``variants``, ``run_state``) and
+the driver (``optimize``)."""

@@ -363,6 +363,21 @@ def optimize(
     objective
         ``f(params (n, D)) -> costs (n,)``; replaces the simulation (and takes precedence
         over ``scenario``). Must be picklable for process-based executors.
+    gain, params
+        Tune named numbers instead of the paper's 9 (docs/OPTIMIZE.md): ``gain`` a
+        :class:`~fuzzy_l1.FuzzyGain`, a ``.fis``/``.fll`` path or ``None`` (the paper
+        family), ``params`` ``{path: (low, high)}`` (default: :func:`~fuzzy_l1.tunable`
+        of ``gain``) with paths such as ``gain.output.terms["S"].params[1]``,
+        ``gain.rules[3].weight``, ``gain.ke``, ``schedule.k_fixed``, ``l1.filter_num[0]``;
+        a vector path stands for each entry. Checked before any work, errors naming the
+        path. Membership sets are valid for every point of the box. ``problem`` is then
+        ``"paths"`` and ``gain``/``scenario`` of the result are the tuned ones (the paper
+        family's 9 paths in order are the paper problem itself, bit for bit).
+    method, options
+        ``"pso"`` (the paper's), ``"cmaes"`` (the ``cmaes`` package; ``options``
+        ``sigma0``) or ``"de"`` (scipy's differential evolution; ``mutation``,
+        ``recombination``, ``strategy``): the population is ``n_particles`` for ``iters``
+        generations in each. Checkpoints are PSO only.
     certify
         Keep the fuzzy output inside the certified filter-gain range ``[a, b]`` of the
         scenario (frozen-gain L1 analysis at ω = 1, docs/ANALYSIS.md): a row whose

@@ -14,10 +14,13 @@
                     inertia, elapsed`` (``elapsed`` in seconds since the run started)
 ``population``      ``(N, D)`` positions evaluated in the last generation
 ``population_costs`` ``(N,)`` their costs
-``problem``         ``"paper"`` (scenario costs) or ``"objective"`` (user objective)
-``gain``            ``FuzzyGain.paper(x)`` in paper mode, ``None`` with ``objective=``
+``problem``         ``"paper"`` (scenario costs), ``"robust"``, ``"paths"`` (named paths)
+                    or ``"objective"`` (user objective)
+``gain``            ``FuzzyGain.paper(x)`` in paper mode, the tuned system over paths,
+                    ``None`` with ``objective=``
 ``output_mfs``      ``(5, 3)`` ``paper_output_mfs(x)`` in paper mode, else ``None``
-``scenario``        the scenario optimised (``None`` with ``objective=``)
+``scenario``        the scenario optimised, with any tuned numbers set (``None`` with
+                    ``objective=``)
 ``settings``        the PSO constants, ``n_particles``, ``iters``, ``seed`` (int or ``None``)
 ``elapsed``         wall-clock seconds, counting resumed segments
 =================== ====================================================================
