@@ -5,6 +5,8 @@ population of general systems in one core call equals one simulate() per row."""
 from __future__ import annotations
 
 import dataclasses
+import pickle
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -233,3 +235,17 @@ def test_general_rows_compiled_from_the_layout_equal_their_decoded_gains(short):
     rows = box[:, 0] + rng.random((3, len(box))) * (box[:, 1] - box[:, 0])
     for row, c in zip(rows, prob(rows), strict=True):
         assert fl.simulate(short, prob.decode_gain(row)).cost == c
+
+
+def test_paths_on_an_executor_and_pickled(short):
+    params = {'gain.output.terms["S"].params[1]': (1.0, 6.0), "schedule.k_fixed": (10.0, 30.0)}
+    kw = dict(gain=FuzzyGain.paper(), params=params)
+    local = _run(short, **kw)
+    with ThreadPoolExecutor(2) as ex:
+        remote = _run(short, executor=ex, chunk_size=2, **kw)
+    assert remote.x.tobytes() == local.x.tobytes() and remote.fun == local.fun
+    gain = FuzzyGain.paper()
+    prob = PathProblem(short, gain, tuple(resolve(params, gain, short)))
+    back = pickle.loads(pickle.dumps(prob))
+    rows = np.array([[2.0, 15.0], [5.0, 25.0]])
+    assert back(rows).tobytes() == prob(rows).tobytes()
