@@ -207,6 +207,8 @@ def test_gain_from_a_file(short, tmp_path):
         ({"gain.rules[0].weight": (0, 2)}, OutOfRangeError, "gain.rules[0].weight"),
         ({"gain.params[0]": (0, 20)}, OutOfRangeError, "gain.params[0]"),
         ({"gain.nothing": (0, 1)}, ConfigError, "gain.nothing"),
+        ({"scenario": (0, 1)}, ConfigError, "scenario"),
+        ({"name": (0, 1)}, ConfigError, "name"),
         ({"gain.ke": (0.1, 0.2), "schedule.ke": (0.1, 0.2)}, ConfigError, "schedule.ke"),
     ],
 )

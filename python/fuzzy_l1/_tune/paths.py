@@ -206,6 +206,8 @@ def _scenario_coords(path: str, scenario: Scenario, spec: Any) -> list[Coord]:
     tok = _tokens(path)
     if any(isinstance(t, tuple) for t in tok):
         raise ConfigError(f'{path}: scenario paths take [index], not ["key"]', path)
+    if tok[0] == "scenario":
+        raise ConfigError(f"{path}: name a number of the scenario, not the scenario", path)
     Uncertainty({path: 0.0})  # the field names, checked against the scenario's types
     value = _scenario_value(scenario, tok, path)
     if isinstance(value, tuple) and all(_is_real(v) for v in value):
