@@ -16,7 +16,8 @@ MAX_BODY = 80
 #: Imported on first use only, so that the package works without them. python-control (the
 #: ``fuzzy_l1[control]`` extra) is one like matplotlib: systems are read from it by duck
 #: typing, and only writing one (``Scenario.linearised``, ``L1Analysis.loop``) imports it.
-LAZY = ("matplotlib", "dask", "tqdm", "pandas", "control")
+#: cmaes and scipy are imported only when their tuning method is asked for.
+LAZY = ("matplotlib", "dask", "tqdm", "pandas", "control", "cmaes", "scipy")
 
 
 def _functions(tree: ast.AST):

@@ -14,10 +14,13 @@
                     inertia, elapsed`` (``elapsed`` in seconds since the run started)
 ``population``      ``(N, D)`` positions evaluated in the last generation
 ``population_costs`` ``(N,)`` their costs
-``problem``         ``"paper"`` (scenario costs) or ``"objective"`` (user objective)
-``gain``            ``FuzzyGain.paper(x)`` in paper mode, ``None`` with ``objective=``
+``problem``         ``"paper"`` (scenario costs), ``"robust"``, ``"paths"`` (named paths)
+                    or ``"objective"`` (user objective)
+``gain``            ``FuzzyGain.paper(x)`` in paper mode, the tuned system over paths,
+                    ``None`` with ``objective=``
 ``output_mfs``      ``(5, 3)`` ``paper_output_mfs(x)`` in paper mode, else ``None``
-``scenario``        the scenario optimised (``None`` with ``objective=``)
+``scenario``        the scenario optimised, with any tuned numbers set (``None`` with
+                    ``objective=``)
 ``settings``        the PSO constants, ``n_particles``, ``iters``, ``seed`` (int or ``None``)
 ``elapsed``         wall-clock seconds, counting resumed segments
 =================== ====================================================================
@@ -120,6 +123,27 @@ class OptimizeResult(dict[str, Any]):
 
     def _rebuild_gain(self) -> FuzzyGain:
         return FuzzyGain.paper(np.asarray(self["x"], dtype=np.float64))
+
+    # ------------------------------------------------------------------ files
+    def write_gain(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
+        """Writes the tuned gain schedule as a MATLAB/Octave ``.fis`` or fuzzylite ``.fll``
+        file (by the suffix; refuses to replace a file unless ``overwrite``)."""
+        gain = self.get("gain") if self.get("problem") != "paper" else self.gain
+        if gain is None:
+            raise ConfigError("gain: this result has no tuned fuzzy system", "gain")
+        suffix = Path(path).suffix.lower()
+        if suffix not in (".fis", ".fll"):
+            raise ConfigError(f"{os.fspath(path)!r}: expected a .fis or .fll file", "out")
+        getattr(gain, f"to_{suffix[1:]}")(path, overwrite)
+
+    def write_scenario(self, path: str | os.PathLike[str]) -> str:
+        """Writes the tuned scenario (with any tuned scenario numbers set) as TOML; returns
+        the text (``Scenario.from_toml`` of it gives an equal scenario)."""
+        scenario = self.get("scenario")
+        if scenario is None or not hasattr(scenario, "to_toml"):
+            raise ConfigError("scenario: this result has no scenario", "scenario")
+        text: str = scenario.to_toml(path)
+        return text
 
     # ------------------------------------------------------------------ JSON
     def to_dict(self) -> dict[str, Any]:
