@@ -17,6 +17,7 @@ import signal
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 #: The repository root (examples/, benches/, docs/ hang off it).
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,6 +30,17 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 # (Python's own handler) makes exec reset it to the default in each child.
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+# Property tests in CI run a fixed, derandomised set of examples with no example database,
+# so a run is reproducible and a case saved by an earlier run on the same machine cannot
+# make it fail. `.ci/run` selects the profile by FUZZY_L1_HYPOTHESIS_PROFILE=ci; `CI=true`
+# (set by the common CI services) selects it too. Locally the default profile explores.
+settings.register_profile("ci", derandomize=True, database=None, print_blob=True)
+_PROFILE = os.environ.get("FUZZY_L1_HYPOTHESIS_PROFILE") or (
+    "ci" if os.environ.get("CI", "").lower() == "true" else "default"
+)
+settings.load_profile(_PROFILE)
 
 
 @pytest.fixture(scope="session")

@@ -395,6 +395,24 @@ fn quad(m: &DMatrix<f64>, x: &[f64]) -> f64 {
     s
 }
 
+/// `(lower, upper)` bounds of `∫|h|` over one interval of length `tau` whose sign the
+/// endpoint and monotonicity tests left open, from the end values and slopes
+/// `[h(a), h(b), h′(a), h′(b)]`, `total = |∫h|`, `m2 ≥ sup|h⁽²⁾|`, `m4 ≥ sup|h⁽⁴⁾|`.
+fn cubic_bounds(ends: [f64; 4], total: f64, m2: f64, m4: f64, tau: f64) -> (f64, f64) {
+    let [ha, hb, da, db] = ends;
+    let (herm, herm_min) = hermite_abs(ha, hb, da, db, tau);
+    // |h − H| ≤ M₄ s²(τ − s)²/24: at most M₄τ⁴/384, in integral M₄τ⁵/720.
+    let herm_slack = m4 * tau.powi(5) / 720.0;
+    // Sign-definite by the cubic.
+    let up = if herm_min > m4 * tau.powi(4) / 384.0 {
+        total
+    } else {
+        let lin = abs_linear(ha, hb, tau) + m2 * tau.powi(3) / 12.0;
+        lin.min(herm + herm_slack).max(total)
+    };
+    (total.max(herm - herm_slack).min(up), up)
+}
+
 impl Walker {
     /// Adds interval `[t, t + τ₀2ᵐ]` starting from `z` to the sums; returns whether it had
     /// to be bisected. `budget` is the gap each output may leave on this interval (`None`
@@ -414,11 +432,10 @@ impl Walker {
         mv(&self.ca, z, &mut da);
         mv(&self.a2, z, &mut buf[..n]);
         let a2n = self.energy(&buf[..n]);
-        let mut a4z = [0.0; STACK];
-        mv(&self.a2, &buf[..n], &mut a4z[..n]);
-        let a4n = self.energy(&a4z[..n]);
-        let mut db = [0.0; STACK];
-        mv(&self.ca, &zb[..n], &mut db);
+        // `‖A⁴z‖_P` and the end slopes are needed only where the endpoint and monotonicity
+        // tests leave the sign open (the cubic's test): computed on first need.
+        let mut a4n: Option<f64> = None;
+        let mut db: Option<[f64; STACK]> = None;
         let p = self.c.nrows();
         // Per-output scratch on the stack: this runs once per interval, thousands of
         // times per norm, and heap traffic was a visible share of it.
@@ -427,23 +444,29 @@ impl Walker {
         let mut split = false;
         for i in 0..p {
             let m2 = self.c_dual[i] * a2n;
-            let m4 = self.c_dual[i] * a4n;
             let total = integ[i].abs();
             let same = ha[i] * hb[i] > 0.0;
-            let (herm, herm_min) = hermite_abs(ha[i], hb[i], da[i], db[i], tau);
-            // |h − H| ≤ M₄ s²(τ − s)²/24: at most M₄τ⁴/384, in integral M₄τ⁵/720.
-            let herm_slack = m4 * tau.powi(5) / 720.0;
-            // Sign-definite by the endpoint test, by monotonicity, or by the cubic.
-            let definite = (same && ha[i].abs().min(hb[i].abs()) > m2 * tau * tau / 8.0)
-                || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0)
-                || herm_min > m4 * tau.powi(4) / 384.0;
-            let lin = abs_linear(ha[i], hb[i], tau) + m2 * tau.powi(3) / 12.0;
-            let up = if definite {
-                total
+            // Sign-definite by the endpoint test or by monotonicity: then both bounds are
+            // `total` exactly and the cubic (a fifth of the walk's time when it was always
+            // computed) is not needed.
+            let cheap = (same && ha[i].abs().min(hb[i].abs()) > m2 * tau * tau / 8.0)
+                || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0);
+            let (lo, up) = if cheap {
+                (total, total)
             } else {
-                lin.min(herm + herm_slack).max(total)
+                let a4 = *a4n.get_or_insert_with(|| {
+                    let mut a4z = [0.0; STACK];
+                    mv(&self.a2, &buf[..n], &mut a4z[..n]);
+                    self.energy(&a4z[..n])
+                });
+                let dbi = db.get_or_insert_with(|| {
+                    let mut v = [0.0; STACK];
+                    mv(&self.ca, &zb[..n], &mut v);
+                    v
+                })[i];
+                let ends = [ha[i], hb[i], da[i], dbi];
+                cubic_bounds(ends, total, m2, self.c_dual[i] * a4, tau)
             };
-            let lo = total.max(herm - herm_slack).min(up);
             own[i] = self.rtol * lo;
             let allowed = budget.map_or(own[i] + self.floor * tau, |b| b[i]);
             if up - lo > allowed {

@@ -98,12 +98,27 @@ NS = {
 }
 
 
+#: Results below this magnitude are compared absolutely: under the smallest normal number
+#: (2.2e-308) digits are lost to gradual underflow, and 1e-300 leaves room for a product
+#: whose factors were rounded before it underflowed.
+TINY = 1e-300
+
+
 def close(a: float, b: float, rel: float = 1e-14) -> bool:
+    """Equal as IEEE values, within ``rel`` scaled by the result's conditioning.
+
+    A value far from 1 in magnitude is an exponential of its logarithm (``a^b =
+    exp(b ln a)``, ``exp``, the products that reach 1e-173): an error ``δ`` in the argument
+    of that exponential (one ulp of a ``sin`` that the core and libm round differently) is a
+    relative error ``|ln v|·δ`` of the value, so the tolerance grows with ``|ln v|``, at most
+    745× near underflow or overflow (``2.1e-173 ^ sin(x1)`` differs by 4e-14 relative).
+    """
     if math.isnan(a) or math.isnan(b):
         return math.isnan(a) and math.isnan(b)
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= rel * max(abs(a), abs(b)) or abs(a - b) < 1e-300
+    big = max(abs(a), abs(b))
+    return abs(a - b) <= rel * max(1.0, abs(math.log(big))) * big or abs(a - b) < TINY
 
 
 # ---------------------------------------------------------------- random expression trees

@@ -8,7 +8,7 @@ shapes the arrays and states what the numbers do and do not prove.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -205,7 +205,22 @@ def analyze(
         gain_margin_lower=_frozen(raw, "gain_margin_lower", shape),
     )
     object.__setattr__(res, "notes", notes_for(res))
+    object.__setattr__(res, "_point", _point_fn(scenario, ws, lip, form, rtol))
     return res
+
+
+def _point_fn(
+    scenario: Scenario, ws: NDArray[np.float64], lip: float, form: Form, rtol: float
+) -> Callable[[float], tuple[bool, NDArray[np.float64]]]:
+    """One frozen gain of the same analysis: (certified at every ω, tdm per ω)."""
+    omegas = [float(v) for v in ws]
+
+    def point(k: float) -> tuple[bool, NDArray[np.float64]]:
+        raw = _core.analysis_grid(scenario.model, [k], omegas, lip, form, rtol, None)
+        certified = bool(np.all(np.asarray(raw["certified"]) > 0.5))
+        return certified, np.asarray(raw["tdm"], dtype=float)
+
+    return point
 
 
 def certified_range(

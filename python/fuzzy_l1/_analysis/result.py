@@ -4,11 +4,15 @@ the certified ranges, and its figure (matplotlib is imported only when plotting)
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from ..errors import ConfigError, OutOfRangeError
+from .boundaries import refine_changes
 
 __all__ = ["L1Analysis", "interval_text", "fmt"]
 
@@ -68,6 +72,10 @@ class L1Analysis:
     certified_omega: tuple[Interval | None, ...] = ()
     lipschitz_check: dict[str, Any] | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)
+    #: ``k ↦ (certified at every ω, tdm per ω)`` at one frozen gain, set by ``analyze``.
+    _point: Callable[[float], tuple[bool, FloatArray]] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def k_range(self) -> Interval | None:
         """The certified k interval that holds ``k_fixed``, else the widest one, else None."""
@@ -77,6 +85,36 @@ class L1Analysis:
             if a <= self.k_fixed <= b:
                 return (a, b)
         return max(self.certified_k, key=lambda r: r[1] - r[0])
+
+    def k_boundaries(self, tol: float = 1e-6) -> dict[str, Any]:
+        """The boundaries of the grid's results refined between grid values by bisection
+        to ``tol`` in k (1/s), each within ``tol / 2`` of a change (docs/ANALYSIS.md §5):
+        ``"certified_k"``, the intervals of :attr:`certified_k` with each end that lies
+        inside the grid moved to where the certificate (every ω) changes (an end at the
+        first or last grid value stays there); ``"tdm_zero"``, per ω, the gains where the
+        delay margin reaches zero (the loop gains or loses stability), increasing.
+        Needs a result of :func:`analyze` (which records how to evaluate one gain)."""
+        if self._point is None:
+            raise ConfigError("k_boundaries: this result does not come from analyze()", "self")
+        if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+            raise OutOfRangeError(f"tol: {tol!r} is out of range, allowed > 0", "tol")
+        point = self._point
+        ok = self.certified.all(axis=1)
+        flips = iter(refine_changes(self.k, ok, lambda k: point(k)[0], tol))
+        runs = []
+        for a, b in self.certified_k:
+            lo = a if a == self.k[0] else next(flips)
+            hi = b if b == self.k[-1] else next(flips)
+            runs.append((lo, hi))
+
+        def stable(j: int) -> Callable[[float], bool]:
+            return lambda k: bool(point(k)[1][j] > 0)
+
+        zeros = tuple(
+            refine_changes(self.k, self.tdm[:, j] > 0, stable(j), tol)
+            for j in range(self.omega.size)
+        )
+        return {"certified_k": tuple(runs), "tdm_zero": zeros, "tol": float(tol)}
 
     def plot(self, ax: Any = None) -> Any:
         """λ and the time-delay margin against k (one line per ω), the certified k range
