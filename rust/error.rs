@@ -75,6 +75,24 @@ impl CoreError {
     }
 }
 
+/// A number as messages show it: the shortest digits that read back to the same value,
+/// in exponent form outside `[1e-4, 1e16)` (the `%g` convention, Python's `repr`), so that
+/// `1e-300` is written as `1e-300`, not as 300 zeros (Rust's plain `{}` of an `f64`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct G(pub f64);
+
+impl fmt::Display for G {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        let a = v.abs();
+        if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&a) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 impl fmt::Display for CoreError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -83,7 +101,11 @@ impl fmt::Display for CoreError {
                 field,
                 value,
                 allowed,
-            } => write!(f, "{field}: {value} is out of range, allowed {allowed}"),
+            } => write!(
+                f,
+                "{field}: {} is out of range, allowed {allowed}",
+                G(*value)
+            ),
             CoreError::Shape {
                 field,
                 expected,
@@ -133,5 +155,27 @@ pub(crate) fn check_positive(field: &str, value: f64) -> Result<()> {
             value,
             allowed: "> 0".to_string(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::G;
+
+    #[test]
+    fn numbers_print_in_g_style() {
+        for (v, want) in [
+            (1e-300, "1e-300"),
+            (-2.5e-7, "-2.5e-7"),
+            (1e20, "1e20"),
+            (0.01, "0.01"),
+            (8.0, "8"),
+            (1e-4, "0.0001"),
+            (123456.789, "123456.789"),
+            (0.0, "0"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(G(v).to_string(), want);
+        }
     }
 }

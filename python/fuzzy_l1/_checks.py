@@ -23,6 +23,7 @@ __all__ = [
     "check_int",
     "check_real",
     "is_real_number",
+    "num_text",
     "number",
     "real_array",
 ]
@@ -39,6 +40,13 @@ def is_real_number(value: Any) -> bool:
     if isinstance(value, np.ndarray):
         return value.ndim == 0 and value.dtype.kind in _REAL_KINDS
     return isinstance(value, Real) and not isinstance(value, (bool, np.bool_))
+
+
+def num_text(value: Any) -> str:
+    """A number as messages show it: the shortest digits that read back to the same float,
+    in exponent form outside ``[1e-4, 1e16)`` (the ``%g`` convention; the core's messages
+    use the same, ``rust/error.rs``), never numpy's ``np.float64(...)`` wrapper."""
+    return repr(float(value))
 
 
 def _kind(value: Any) -> str:
@@ -98,7 +106,8 @@ def check_bounds(bounds: ArrayLike, field: str = "bounds") -> FloatArray:
     if bad.size:
         j = int(bad[0])
         raise OutOfRangeError(
-            f"{field}[{j}]: lower bound {arr[j, 0]!r} must be < upper bound {arr[j, 1]!r}",
+            f"{field}[{j}]: lower bound {num_text(arr[j, 0])} must be < upper bound "
+            f"{num_text(arr[j, 1])}",
             field,
         )
     return arr
@@ -130,12 +139,12 @@ def check_real(
         raise ConfigError(f"{field} must be a real number, got {_kind(value)}", field)
     x = _to_float(value, field)
     if not math.isfinite(x):
-        raise NonFiniteError(f"{field} must be finite, got {x!r}", field)
+        raise NonFiniteError(f"{field} must be finite, got {num_text(x)}", field)
     if low is not None and (x <= low if low_open else x < low):
         op = ">" if low_open else ">="
-        raise OutOfRangeError(f"{field} must be {op} {low}, got {x!r}", field)
+        raise OutOfRangeError(f"{field} must be {op} {num_text(low)}, got {num_text(x)}", field)
     if high is not None and x > high:
-        raise OutOfRangeError(f"{field} must be <= {high}, got {x!r}", field)
+        raise OutOfRangeError(f"{field} must be <= {num_text(high)}, got {num_text(x)}", field)
     return x
 
 

@@ -300,6 +300,7 @@ class SimulateOutput(TypedDict):
     metrics: Metrics
     diverged: bool
     t_diverged: float | None
+    above_penalty: bool
     t: NotRequired[NDArray[np.float64]]
     r: NotRequired[NDArray[np.float64]]
     y: NotRequired[NDArray[np.float64]]

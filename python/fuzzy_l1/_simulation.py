@@ -65,6 +65,9 @@ class SimResult:
     metrics: dict[str, Any] = field(default_factory=dict)
     diverged: bool = False
     t_diverged: float | None = None
+    #: Bounded, but ``J`` reaches the divergence penalties (≥ 1e12, docs/MODEL.md §5.3), so
+    #: it would rank behind diverged runs: flagged, ``J`` kept as computed.
+    above_penalty: bool = False
     integrator: str = "rk4"
     integrator_note: str | None = None
 
@@ -77,6 +80,8 @@ class SimResult:
 
     def __repr__(self) -> str:
         state = f"diverged at t = {self.t_diverged:.4g} s" if self.diverged else "ok"
+        if self.above_penalty:
+            state = "bounded, J above the divergence penalty"
         return (
             f"SimResult({self.scenario.name!r}, {self.label}, J = {self.cost:.6g}, "
             f"max|u| = {self.metrics.get('max_abs_u', float('nan')):.4g}, {state}, "
@@ -136,6 +141,7 @@ def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> S
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
+        above_penalty=bool(raw["above_penalty"]),
         integrator=scenario.model.integrator,
         integrator_note=scenario.model.integrator_note,
         t=raw["t"],

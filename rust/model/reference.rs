@@ -2,7 +2,7 @@
 //! `ė = ṙ − c ẋ`, so every kind carries an exact rate: analytic, symbolic, or the
 //! derivative of the interpolant).
 
-use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
+use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result, G};
 use crate::expr::Expr;
 use crate::num::trig;
 
@@ -127,7 +127,11 @@ impl Sampled {
         if let Some(i) = t.windows(2).position(|w| !(w[1] > w[0])) {
             return Err(CoreError::invalid(
                 format!("{tf}[{}]", i + 1),
-                format!("times must increase strictly ({} after {})", t[i + 1], t[i]),
+                format!(
+                    "times must increase strictly ({} after {})",
+                    G(t[i + 1]),
+                    G(t[i])
+                ),
             ));
         }
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
@@ -281,7 +285,7 @@ impl Reference {
                     return Err(CoreError::OutOfRange {
                         field: f("rise"),
                         value: *rise,
-                        allowed: format!("(0, period/2 = {}]", 0.5 * period),
+                        allowed: format!("(0, period/2 = {}]", G(0.5 * period)),
                     });
                 }
                 Ok(())
@@ -315,7 +319,12 @@ impl Reference {
                 if a > slack || b < t_end - slack {
                     return Err(CoreError::invalid(
                         format!("{path}.times"),
-                        format!("the samples cover [{a}, {b}] s but the run needs [0, {t_end}] s"),
+                        format!(
+                            "the samples cover [{}, {}] s but the run needs [0, {}] s",
+                            G(a),
+                            G(b),
+                            G(t_end)
+                        ),
                     ));
                 }
                 Ok(())

@@ -14,7 +14,7 @@ use super::spec::{Feedback, ModelSpec, PlantSpec, ScheduleSpec};
 use crate::control::design;
 use crate::control::lti::Siso;
 use crate::control::projection::ProjectionSet;
-use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result};
+use crate::error::{check_all_finite, check_finite, check_positive, CoreError, Result, G};
 use crate::num::MAX_N;
 
 /// The time grid of a run, in integer ticks so that no time is ever accumulated.
@@ -96,14 +96,18 @@ fn ratio(field: &str, period: f64, dt: f64) -> Result<u64> {
         return Err(CoreError::OutOfRange {
             field: field.into(),
             value: period,
-            allowed: format!("at most {MAX_TICKS} steps of {dt} s"),
+            allowed: format!("at most {MAX_TICKS} steps of {} s", G(dt)),
         });
     }
     let k = q.round();
     if k < 1.0 || (q - k).abs() > 1e-9 * q.max(1.0) {
         return Err(CoreError::invalid(
             field,
-            format!("{period} s must be a positive integer multiple of dt = {dt} s"),
+            format!(
+                "{} s must be a positive integer multiple of dt = {} s",
+                G(period),
+                G(dt)
+            ),
         ));
     }
     Ok(k as u64)
@@ -159,13 +163,26 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
             CoreError::invalid(
                 field,
                 format!(
-                    "{period} s must be a positive integer multiple of {tick_field} = {tick} s"
+                    "{} s must be a positive integer multiple of {tick_field} = {} s",
+                    G(period),
+                    G(tick)
                 ),
             )
         })
     };
     let n_ticks = multiple("t_end", spec.t_end)?;
     let ticks_per_sample = multiple("sample_dt", spec.sample_dt)?;
+    // J and the metrics need a sample after the one at t = 0 (docs/MODEL.md §5).
+    if ticks_per_sample > n_ticks {
+        return Err(CoreError::OutOfRange {
+            field: "sample_dt".into(),
+            value: spec.sample_dt,
+            allowed: format!(
+                "<= t_end = {} s (at least two samples: t = 0 and t = sample_dt)",
+                G(spec.t_end)
+            ),
+        });
+    }
     let ticks_per_gain = multiple("schedule.gain_period", spec.schedule.gain_period)?;
     // A careful phase longer than the horizon covers the whole run: capped there, so that
     // a huge `startup_time` can neither saturate nor overflow the tick arithmetic.
@@ -307,7 +324,7 @@ fn check_input_delay(plant: &PlantSpec, integrator: &IntegratorSpec, tick: f64) 
         return Err(CoreError::OutOfRange {
             field: field.into(),
             value: tau,
-            allowed: format!("0, or at least the integration step dt = {tick} s"),
+            allowed: format!("0, or at least the integration step dt = {} s", G(tick)),
         });
     }
     Ok(())
@@ -430,7 +447,7 @@ impl Model {
             return Err(CoreError::OutOfRange {
                 field: "l1.omega_bounds".into(),
                 value: wu,
-                allowed: format!("upper > lower = {wl}"),
+                allowed: format!("upper > lower = {}", G(wl)),
             });
         }
         let q = square("l1.Q", &l1.q, n)?;
@@ -518,6 +535,25 @@ mod tests {
         let mut s = ModelSpec::paper(1).unwrap();
         s.dt = -1.0;
         assert_eq!(Model::new(&s).unwrap_err().field(), Some("dt"));
+    }
+
+    #[test]
+    fn a_run_needs_two_samples() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.sample_dt = 2.0 * s.t_end;
+        let e = Model::new(&s).unwrap_err();
+        assert_eq!(e.field(), Some("sample_dt"));
+        assert!(e.to_string().contains("at least two samples"), "{e}");
+        s.sample_dt = s.t_end;
+        assert!(Model::new(&s).is_ok());
+    }
+
+    #[test]
+    fn tiny_numbers_in_messages_are_short() {
+        let mut s = ModelSpec::paper(1).unwrap();
+        s.dt = -1e-300;
+        let e = Model::new(&s).unwrap_err().to_string();
+        assert_eq!(e, "dt: -1e-300 is out of range, allowed > 0");
     }
 
     #[test]

@@ -79,6 +79,10 @@ fn simulate<'py>(
     d.set_item("metrics", metrics)?;
     d.set_item("diverged", out.diverged)?;
     d.set_item("t_diverged", out.t_diverged)?;
+    d.set_item(
+        "above_penalty",
+        crate::run::score::above_penalty(mt.cost, out.diverged),
+    )?;
     if let Some(tr) = out.trajectory {
         let n = tr.n;
         let ns = tr.t.len();

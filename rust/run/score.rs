@@ -1,10 +1,19 @@
 //! The objective `J` and the metrics of docs/MODEL.md §5, accumulated sample by sample so that a
 //! batch evaluation never has to store a trajectory.
 
+/// The smallest cost of a diverged run (the penalty of one that diverged at `t_end`).
+pub const PENALTY_FLOOR: f64 = 1e12;
+
 /// Cost of a run that diverged at `t_div` over horizon `t_end`: finite, and larger the
 /// earlier the run blew up.
 pub fn divergence_penalty(t_div: f64, t_end: f64) -> f64 {
-    1e12 * (2.0 - (t_div / t_end).clamp(0.0, 1.0))
+    PENALTY_FLOOR * (2.0 - (t_div / t_end).clamp(0.0, 1.0))
+}
+
+/// Whether a bounded run's cost reaches the penalties of diverged runs, so that it would
+/// rank behind some of them (docs/MODEL.md §5.3): such a run is flagged, its `J` is kept.
+pub fn above_penalty(cost: f64, diverged: bool) -> bool {
+    !diverged && cost >= PENALTY_FLOOR
 }
 
 /// Summary of one run.

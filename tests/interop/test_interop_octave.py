@@ -98,6 +98,20 @@ def test_paper_flc_in_octave(tmp_path):
     assert err[-1] < err[0] / 20
 
 
+def test_octave_dialect_of_the_paper_flc_loads_in_octave(tmp_path):
+    ref = FuzzyGain.paper()
+    fis = tmp_path / "paper_octave.fis"
+    ref.to_fis(fis, dialect="octave")
+    assert "written for GNU Octave" in fis.read_text()
+    pts = sample_points(ref, 15, seed=1)
+    # Against the paper's own system: the side of width 1.2e-8 adds at most about that.
+    err = _errors(ref, fis, pts, 12.0)
+    print("paper FLC (octave dialect), max |evalfis - evaluate| / range, N =", NS, ":", err)
+    h = 1.0 / (np.array(NS) - 1)
+    assert np.all(err <= 2.0 * h + 1e-8), err
+    assert err[-1] < err[0] / 20
+
+
 @pytest.mark.parametrize(
     "seed", [*range(3), *(pytest.param(s, marks=pytest.mark.slow) for s in range(3, 8))]
 )

@@ -118,7 +118,9 @@ def close(a: float, b: float, rel: float = 1e-14) -> bool:
     if math.isinf(a) or math.isinf(b):
         return a == b
     big = max(abs(a), abs(b))
-    return abs(a - b) <= rel * max(1.0, abs(math.log(big))) * big or abs(a - b) < TINY
+    if abs(a - b) < TINY:
+        return True
+    return abs(a - b) <= rel * max(1.0, abs(math.log(big))) * big
 
 
 # ---------------------------------------------------------------- random expression trees
@@ -183,6 +185,16 @@ def test_evaluator_matches_python_math(expr, seed):
     for i in range(m):
         want = float(fn(x[i, 0], x[i, 1], x[i, 2], z[i], t[i], u[i]))
         assert close(got[i], want), (ours, i, got[i], want)
+
+
+def test_power_of_a_tiny_base_within_its_conditioning():
+    # The case hypothesis once found: the core's sin and libm's differ by an ulp, which
+    # a^b = exp(b ln a) turns into |ln v| ulps of the result (4e-14 relative here).
+    x = np.random.default_rng(0).uniform(-3, 3, (2000, 1))
+    got = evaluate("(2.1e-173) ^ sin(x1)", x=x)
+    want = [math.pow(2.1e-173, math.sin(v)) for v in x[:, 0]]
+    assert all(close(g, w) for g, w in zip(got, want, strict=True))
+    assert close(1e-300 * 0.5, 0.0) and not close(1e-10, 2e-10)
 
 
 @pytest.mark.parametrize(

@@ -317,8 +317,25 @@ def _indices(
     return out
 
 
-def dumps_fis(desc: Description) -> str:
-    """The ``.fis`` text of a description (numbers written to round-trip exactly)."""
+#: The two readers a ``.fis`` file is written for.
+DIALECTS = ("matlab", "octave")
+
+#: Width given to a vertical side for GNU Octave, relative to the variable's range: the
+#: centroid of a paper output set moves by about 1e-10 (docs/INTEROP.md).
+OCTAVE_SIDE = 1e-9
+
+
+def dumps_fis(desc: Description, dialect: str = "matlab") -> str:
+    """The ``.fis`` text of a description (numbers written to round-trip exactly).
+    ``dialect``: ``"matlab"`` writes every shape as it is; ``"octave"`` gives a vertical
+    side inside the range the width :data:`OCTAVE_SIDE` × range, the nearest shape GNU
+    Octave's ``readfis`` accepts, and says so in a comment."""
+    if dialect not in DIALECTS:
+        raise FuzzyFileError(
+            f"dialect: {dialect!r} is not one of {', '.join(DIALECTS)}",
+            field="dialect",
+            path="<export>",
+        )
     check_description(desc)
     inv = {
         "and_op": {"min": "min", "product": "prod"},
@@ -356,7 +373,7 @@ def dumps_fis(desc: Description) -> str:
     ]
     for group, prefix in (("inputs", "Input"), ("outputs", "Output")):
         for i, var in enumerate(desc[group], start=1):
-            body += ["", *_dump_variable(var, f"{prefix}{i}", out)]
+            body += ["", *_dump_variable(var, f"{prefix}{i}", out, dialect)]
     body += ["", "[Rules]"]
     for rule in desc["rules"]:
         ante = [
@@ -383,7 +400,7 @@ def _name(name: str) -> str:
     return name
 
 
-def _dump_variable(var: Variable, sec: str, notes: list[str]) -> list[str]:
+def _dump_variable(var: Variable, sec: str, notes: list[str], dialect: str) -> list[str]:
     lo, hi = var["universe"]
     lines = [
         f"[{sec}]",
@@ -399,7 +416,16 @@ def _dump_variable(var: Variable, sec: str, notes: list[str]) -> list[str]:
                 f"as {mtype} [{' '.join(fmt(v) for v in p)}], equal to "
                 f"[{' '.join(fmt(v) for v in params)}] on the range (Octave needs strict order)"
             )
-        if _vertical_inside(mtype, p):
+        if _vertical_inside(mtype, p) and dialect == "octave":
+            widened = _widen(mtype, p, OCTAVE_SIDE * (hi - lo))
+            notes.append(
+                f"% {sec}.MF{j} {label!r}: a vertical side inside the range, written for GNU "
+                f"Octave as {mtype} [{' '.join(fmt(v) for v in widened)}] instead of "
+                f"[{' '.join(fmt(v) for v in p)}] (a side of width {fmt(OCTAVE_SIDE)} x range; "
+                "memberships differ only on that side)"
+            )
+            p = widened
+        elif _vertical_inside(mtype, p):
             notes.append(
                 f"% {sec}.MF{j} {label!r}: a vertical side inside the range; valid MATLAB, "
                 "but GNU Octave's fuzzy-logic-toolkit rejects it and no shape it accepts is "
@@ -416,6 +442,22 @@ def _vertical_inside(mtype: str, p: list[float]) -> bool:
     if mtype == "trapmf":
         return not (p[0] < p[1] and p[2] < p[3])
     return False
+
+
+def _widen(mtype: str, p: list[float], eps: float) -> list[float]:
+    """``p`` with each vertical side given the width ``eps``, its outer foot moved out."""
+    q = list(p)
+    if mtype == "trimf":
+        if q[0] == q[1]:
+            q[0] = q[1] - eps
+        if q[1] == q[2]:
+            q[2] = q[1] + eps
+    elif mtype == "trapmf":
+        if q[0] == q[1]:
+            q[0] = q[1] - eps
+        if q[2] == q[3]:
+            q[3] = q[2] + eps
+    return q
 
 
 def _fis_mf(kind: str, p: list[float], lo: float, hi: float) -> tuple[str, list[float]]:
@@ -440,9 +482,15 @@ def _fis_mf(kind: str, p: list[float], lo: float, hi: float) -> tuple[str, list[
     return kind, p
 
 
-def write_fis(desc: Description, path: str | os.PathLike[str], overwrite: bool = False) -> None:
+def write_fis(
+    desc: Description,
+    path: str | os.PathLike[str],
+    overwrite: bool = False,
+    dialect: str = "matlab",
+) -> None:
     """Writes :func:`dumps_fis` to ``path``; an existing file only with ``overwrite``."""
-    write_text(path, dumps_fis(desc), overwrite)
+    text = dumps_fis(desc, dialect)
+    write_text(path, text, overwrite)
 
 
 __all__ = ["read_fis", "loads_fis", "dumps_fis", "write_fis"]

@@ -171,6 +171,19 @@ class FuzzyGain:
                 "fuzzy: inputs and output must be FuzzyVariable objects", field="fuzzy.inputs"
             )
         self.rules = self._normalise_rules(rules)
+        for name, value in (
+            ("and_op", and_op),
+            ("implication", implication),
+            ("aggregation", aggregation),
+            ("defuzzifier", defuzzifier),
+            ("or_op", or_op),
+        ):
+            # The core names the allowed choices of a string; anything else stops here.
+            if not isinstance(value, str):
+                raise ConfigError(
+                    f"fuzzy.{name}: expected a string, got {type(value).__name__} {value!r}",
+                    field=f"fuzzy.{name}",
+                )
         self.operators: dict[str, Any] = {
             "and_op": and_op,
             "implication": implication,
@@ -280,10 +293,14 @@ class FuzzyGain:
         do not interact, so the gain is the same as the full system's."""
         return gain_from_description(cls, desc, output, (Term, FuzzyVariable, FuzzyRule))
 
-    def to_fis(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
+    def to_fis(
+        self, path: str | os.PathLike[str], overwrite: bool = False, dialect: str = "matlab"
+    ) -> None:
         """Writes a MATLAB/Octave ``.fis`` file (refuses to replace a file unless
-        ``overwrite``)."""
-        write_fis(self.description(), path, overwrite)
+        ``overwrite``). ``dialect="octave"`` writes a vertical side inside the range (the
+        paper's VL = [6 10 10]) as the nearest shape GNU Octave reads ([6 10 10 + 1.2e-8]
+        on the paper's output range [0, 12]), stated in the file's comments (docs/INTEROP.md)."""
+        write_fis(self.description(), path, overwrite, dialect)
 
     @classmethod
     def from_fis(cls, path: str | os.PathLike[str], output: str | None = None) -> FuzzyGain:

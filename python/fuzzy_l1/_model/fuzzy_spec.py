@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray, real_array
+from .._checks import FloatArray, check_int, real_array
 from .._native import _core
-from ..errors import ConfigError, ShapeError
+from ..errors import ConfigError, OutOfRangeError, ShapeError
 from .fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term, table_rules
 from .paper import (
     PAPER_INPUT_TERMS,
@@ -120,7 +120,20 @@ class FuzzySpec:
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, tuple(getattr(self, name)))
         object.__setattr__(self, "_rules", self._normalised_rules())
+        self._check_resolution()
         self.gain()  # validates terms, labels and operators in the core
+
+    def _check_resolution(self) -> None:
+        """Every key is used or refused: the paper family's triangles are integrated
+        exactly, so its resolution is the paper's own and no other value is taken."""
+        check_int(self.resolution, "fuzzy.resolution", 2)
+        fixed = PAPER_OPERATORS["resolution"]
+        if isinstance(self.output, PaperOutput) and self.resolution != fixed:
+            raise OutOfRangeError(
+                f"fuzzy.resolution: {self.resolution} is not used by the paper family (its "
+                f"triangles are integrated exactly); leave it out or give {fixed}",
+                field="fuzzy.resolution",
+            )
 
     @classmethod
     def paper(cls, params: Iterable[float] | None = None) -> FuzzySpec:

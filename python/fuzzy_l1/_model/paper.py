@@ -9,8 +9,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import FloatArray
+from .._checks import FloatArray, real_array
 from .._native import _core
+from ..errors import ShapeError
 
 __all__ = [
     "PAPER_BOUNDS",
@@ -65,7 +66,8 @@ PAPER_OPERATORS: _core.PaperOperators = _core.PAPER_OPERATORS.copy()
 def paper_output_mfs(params: ArrayLike) -> FloatArray:
     """The five output triangles ``[l, c, h]`` (rows Z, VS, S, L, VL), shape (5, 3),
     built from the 9 free parameters ``params`` (shape (9,), 1/s; docs/MODEL.md §4). Raises if a parameter is outside
-    :data:`PAPER_BOUNDS`."""
-    return np.asarray(
-        _core.paper_output_mfs(np.asarray(params, dtype=np.float64)), dtype=np.float64
-    )
+    :data:`PAPER_BOUNDS`; anything but 9 real numbers is a :class:`ShapeError`."""
+    arr = real_array(params, "params")
+    if arr.shape != (9,):
+        raise ShapeError(f"params: expected 9 values, got shape {arr.shape}", "params")
+    return np.asarray(_core.paper_output_mfs(arr), dtype=np.float64)

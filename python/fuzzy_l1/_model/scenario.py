@@ -411,6 +411,11 @@ class Scenario:
     _model: ClassVar[_core.Model]
 
     def __post_init__(self) -> None:
+        if not isinstance(self.name, str):
+            raise ConfigError(
+                f"name: expected a string, got {type(self.name).__name__} {self.name!r}",
+                field="name",
+            )
         for name, cls in (
             ("plant", Plant),
             ("l1", L1Settings),
