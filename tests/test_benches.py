@@ -193,3 +193,17 @@ def test_numba_flc_matches_fuzzy_l1():
         want = fuzzy_l1.FuzzyGain.paper(p).evaluate_many(pts)
         got = numba_loop.evaluate_many(pts, p)
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+
+
+def test_analysis_grid_bench_runs_and_saves_the_arrays(tmp_path):
+    out = tmp_path / "grid.npz"
+    proc = subprocess.run(
+        [sys.executable, str(BENCHES / "analysis_grid.py"), "--n", "4", "--save", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "4 k x 3 omega" in proc.stdout and "load average" in proc.stdout
+    saved = np.load(out)
+    assert saved["l1"].shape == (4, 3) and np.all(saved["l1_lower"] <= saved["l1_upper"])

@@ -447,8 +447,8 @@ impl Walker {
             let total = integ[i].abs();
             let same = ha[i] * hb[i] > 0.0;
             // Sign-definite by the endpoint test or by monotonicity: then both bounds are
-            // `total` exactly and the cubic (a fifth of the walk's time when it was always
-            // computed) is not needed.
+            // `total` exactly and the cubic is not needed (its roots were 14 % of a dense
+            // grid's profile when always computed; docs/ANALYSIS.md §6).
             let cheap = (same && ha[i].abs().min(hb[i].abs()) > m2 * tau * tau / 8.0)
                 || (da[i].abs() > m2 * tau && ha[i] * hb[i] >= 0.0);
             let (lo, up) = if cheap {
