@@ -6,7 +6,7 @@ The call is ``analyze(paper_scenario(case), k=np.linspace(1, 40, n), omega=[0.1,
 check_lipschitz=False)``. It prints the wall time, the CPU time of all threads (less sensitive to other work on a
 shared machine) and per (k, ω) point, the intervals
 walked by the L1 brackets of a sample of the grid, and the load average (the machine may be
-shared: compare two builds by running this script for each, alternately, in one session).
+shared: compare two builds by running this script for each, alternately, one after the other).
 ``--save`` writes every array of the result, so two builds can be compared bit for bit.
 """
 
