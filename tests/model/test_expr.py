@@ -98,12 +98,29 @@ NS = {
 }
 
 
+#: Results below this magnitude are compared absolutely: under the smallest normal number
+#: (2.2e-308) digits are lost to gradual underflow, and 1e-300 leaves room for a product
+#: whose factors were rounded before it underflowed.
+TINY = 1e-300
+
+
 def close(a: float, b: float, rel: float = 1e-14) -> bool:
+    """Equal as IEEE values, within ``rel`` scaled by the result's conditioning.
+
+    A value far from 1 in magnitude is an exponential of its logarithm (``a^b =
+    exp(b ln a)``, ``exp``, the products that reach 1e-173): an error ``δ`` in the argument
+    of that exponential (one ulp of a ``sin`` that the core and libm round differently) is a
+    relative error ``|ln v|·δ`` of the value, so the tolerance grows with ``|ln v|``, at most
+    745× near underflow or overflow (``2.1e-173 ^ sin(x1)`` differs by 4e-14 relative).
+    """
     if math.isnan(a) or math.isnan(b):
         return math.isnan(a) and math.isnan(b)
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= rel * max(abs(a), abs(b)) or abs(a - b) < 1e-300
+    big = max(abs(a), abs(b))
+    if abs(a - b) < TINY:
+        return True
+    return abs(a - b) <= rel * max(1.0, abs(math.log(big))) * big
 
 
 # ---------------------------------------------------------------- random expression trees
@@ -168,6 +185,16 @@ def test_evaluator_matches_python_math(expr, seed):
     for i in range(m):
         want = float(fn(x[i, 0], x[i, 1], x[i, 2], z[i], t[i], u[i]))
         assert close(got[i], want), (ours, i, got[i], want)
+
+
+def test_power_of_a_tiny_base_within_its_conditioning():
+    # The case hypothesis once found: the core's sin and libm's differ by an ulp, which
+    # a^b = exp(b ln a) turns into |ln v| ulps of the result (4e-14 relative here).
+    x = np.random.default_rng(0).uniform(-3, 3, (2000, 1))
+    got = evaluate("(2.1e-173) ^ sin(x1)", x=x)
+    want = [math.pow(2.1e-173, math.sin(v)) for v in x[:, 0]]
+    assert all(close(g, w) for g, w in zip(got, want, strict=True))
+    assert close(1e-300 * 0.5, 0.0) and not close(1e-10, 2e-10)
 
 
 @pytest.mark.parametrize(
