@@ -19,6 +19,7 @@ from ._model.fuzzy_spec import FuzzySpec, PaperOutput
 from ._model.paper import PAPER_ORDER, PAPER_RULE_TABLE
 from ._model.pso_settings import PsoSettings
 from ._model.scenario import (
+    Disturbance,
     GainScheduleSettings,
     InputChannel,
     Integrator,
@@ -26,6 +27,8 @@ from ._model.scenario import (
     Plant,
     Reference,
     Scenario,
+    Sensor,
+    SensorNoise,
     Unmodeled,
 )
 from ._presets import (
@@ -81,6 +84,9 @@ __all__ = [
     "Fixed",
     "GainScheduleSettings",
     "InputChannel",
+    "Disturbance",
+    "Sensor",
+    "SensorNoise",
     "L1Analysis",
     "Integrator",
     "L1Settings",

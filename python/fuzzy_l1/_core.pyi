@@ -126,6 +126,37 @@ class PlantSpec(TypedDict):
     nonlinearity: SignalSpec
     #: Transport delay of ``u`` at the plant input (s), default 0.
     input_delay: NotRequired[float]
+    #: Initial state (length n); None or absent: zeros.
+    x0: NotRequired[list[float] | None]
+    disturbance: NotRequired[DisturbanceSpec | None]
+
+@type_check_only
+class DisturbanceSpec(TypedDict, total=False):
+    """``d(t)``; ``kind`` picks the keys read."""
+
+    kind: Required[Literal["step", "sine", "chirp", "expr", "table"]]
+    amplitude: float
+    frequency: float
+    phase: float
+    start: float
+    frequency_end: float
+    duration: float
+    expr: str
+    times: list[float]
+    values: list[float]
+    direction: list[float] | None
+
+@type_check_only
+class NoiseSpec(TypedDict):
+    std: list[float]
+    noise_dt: float
+    bandwidth: float | None
+    correlation_time: float | None
+    seed: int
+
+@type_check_only
+class SensorSpec(TypedDict):
+    noise: NoiseSpec | None
 
 @type_check_only
 class L1Spec(TypedDict):
@@ -137,6 +168,8 @@ class L1Spec(TypedDict):
     eps: float
     filter_num: list[float]
     filter_den: list[float]
+    #: Predictor start (length n); None or absent: equal to ``plant.x0``.
+    xhat0: NotRequired[list[float] | None]
 
 @type_check_only
 class ScheduleSpec(TypedDict):
@@ -192,6 +225,7 @@ class ModelSpec(TypedDict):
     sample_dt: float
     gamma1: float
     gamma2: float
+    sensor: NotRequired[SensorSpec | None]
 
 @final
 class Model:
@@ -284,6 +318,7 @@ class Metrics(TypedDict):
     tv_u: float
     k_min: float
     k_max: float
+    noise_rms: float
     clamp_count: int
     no_rule_count: int
     gain_updates: int
@@ -312,6 +347,7 @@ class SimulateOutput(TypedDict):
     sigma_hat: NotRequired[NDArray[np.float64]]
     x: NotRequired[NDArray[np.float64]]
     x_hat: NotRequired[NDArray[np.float64]]
+    noise: NotRequired[NDArray[np.float64]]
 
 def simulate(
     model: Model, system: FuzzySystem | None = None, record: bool = True

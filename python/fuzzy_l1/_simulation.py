@@ -38,9 +38,12 @@ class SimResult:
     Arrays have one entry per sample (``t = 0`` included; fewer if the run diverged):
     ``t`` (s), ``r``, ``y``, ``e = r − y``, ``u`` (total plant input ``u_ad − kmᵀx``),
     ``u_ad``, ``k`` (the gain in force), ``x`` and ``x_hat`` (shape ``(n_samples, n)``),
-    ``omega_hat``, ``theta_hat``, ``sigma_hat``.
-    ``cost`` is the objective J (or the finite divergence penalty), ``metrics`` a dict of
-    ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step), TV(u), k range and
+    ``omega_hat``, ``theta_hat``, ``sigma_hat``, and ``noise`` (shape ``(n_samples, n)``,
+    the sensor noise the controller measured, zeros without noise). ``y`` and ``e`` are
+    the true output and error; ``u`` is what the controller sent (from the measured state).
+    ``cost`` is the objective J on the true output (or the finite divergence penalty),
+    ``metrics`` a dict of ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step),
+    TV(u), k range, ``noise_rms`` (RMS of the noise on the measured output, ``cᵀn``) and
     event counts.
     ``integrator`` is the scheme the run used, ``"multirate"`` or ``"rk4"``;
     ``integrator_note`` says why it is RK4 when the multirate scheme was asked for (its
@@ -61,6 +64,7 @@ class SimResult:
     omega_hat: FloatArray
     theta_hat: FloatArray
     sigma_hat: FloatArray
+    noise: FloatArray
     cost: float
     metrics: dict[str, Any] = field(default_factory=dict)
     diverged: bool = False
@@ -150,6 +154,7 @@ def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> S
         omega_hat=raw["omega_hat"],
         theta_hat=raw["theta_hat"],
         sigma_hat=raw["sigma_hat"],
+        noise=raw["noise"],
     )
 
 

@@ -20,6 +20,8 @@ pub enum Context {
     Drive,
     /// The reference `r(t)` (or its rate).
     Reference,
+    /// The external disturbance `d(t)` at the plant.
+    Disturbance,
 }
 
 impl Context {
@@ -27,7 +29,7 @@ impl Context {
         match self {
             Context::Plant => true,
             Context::Drive => matches!(v, Var::X(_) | Var::T),
-            Context::Reference => matches!(v, Var::T),
+            Context::Reference | Context::Disturbance => matches!(v, Var::T),
         }
     }
 
@@ -35,7 +37,7 @@ impl Context {
         match self {
             Context::Plant => "x1..xn, z, t, u",
             Context::Drive => "x1..xn, t",
-            Context::Reference => "t",
+            Context::Reference | Context::Disturbance => "t",
         }
     }
 
@@ -44,6 +46,7 @@ impl Context {
             Context::Plant => "the nonlinearity f(x, z, t, u)",
             Context::Drive => "the drive v(x, t)",
             Context::Reference => "a reference r(t)",
+            Context::Disturbance => "the disturbance d(t)",
         }
     }
 }

@@ -118,11 +118,43 @@ impl<'a> ClosedLoop<'a> {
         }
     }
 
-    /// Zero initial state except ω̂(0) = 1 (clamped into its set if the set excludes 1).
+    /// The initial state: `x(0) = plant.x0`, `x̂(0) = l1.xhat0` (zeros by default),
+    /// ω̂(0) = 1 (clamped into its set if the set excludes 1), everything else zero.
     pub fn initial_state(&self) -> State {
         let mut s = [0.0; MAX_STATE];
+        let (n, sig) = (self.layout.n, &self.model.signals);
+        s[..n].copy_from_slice(&sig.x0[..n]);
+        s[self.layout.x_hat..self.layout.x_hat + n].copy_from_slice(&sig.xhat0[..n]);
         s[self.layout.est] = self.model.l1.omega_set.clamp(1.0).0;
         s
+    }
+
+    /// The state the controller measures at time `t`: `x + n(t)` (`x` without noise), in
+    /// the first `n` entries.
+    #[inline]
+    pub fn measured(&self, t: f64, s: &[f64]) -> [f64; MAX_N] {
+        let mut x = [0.0; MAX_N];
+        let n = self.layout.n;
+        x[..n].copy_from_slice(&s[..n]);
+        match &self.model.signals.noise {
+            None => x,
+            Some(nz) => {
+                let mut v = [0.0; MAX_N];
+                nz.value(t, &mut v);
+                std::array::from_fn(|i| x[i] + v[i])
+            }
+        }
+    }
+
+    /// The control the plant is sent at time `t`, `u = u_ad − kmᵀ x_m` with the measured
+    /// state `x_m` ([`ClosedLoop::measured`]).
+    #[inline]
+    pub fn control(&self, t: f64, s: &[f64]) -> f64 {
+        if self.model.signals.noise.is_none() {
+            return self.total_input(s);
+        }
+        let x = self.measured(t, s);
+        self.model.plant.total_input(self.u_ad(s), &x[..self.layout.n])
     }
 
     /// `u_ad` read from the filter state.
@@ -162,10 +194,12 @@ impl<'a> ClosedLoop<'a> {
         let plant = &self.model.plant;
         let l = &self.layout;
         let x: &[f64; N] = s[..N].try_into().expect("state holds x");
+        // Without a lag the plant reads `u = u_ad − kmᵀx_m` directly, measured state
+        // (noise included) and all.
         let w_in = match plant.channel {
             InputChannel::Lag { .. } => c,
-            InputChannel::Identity => c - dot(&plant.km[..N], x),
-            InputChannel::Gain(g) => g * (c - dot(&plant.km[..N], x)),
+            InputChannel::Identity => c - dot(&plant.km[..N], &self.model.signals.measured(t, x)),
+            InputChannel::Gain(g) => g * (c - dot(&plant.km[..N], &self.model.signals.measured(t, x))),
         };
         let z = match &plant.unmodeled {
             Some(um) => {
@@ -180,6 +214,9 @@ impl<'a> ClosedLoop<'a> {
         let drive = w_in + plant.nonlinearity.eval(x, z, t, w_in);
         for i in 0..N {
             ds[i] = dot(&plant.a[i][..N], x) + plant.b[i] * drive;
+        }
+        if let Some(d) = &self.model.signals.disturbance {
+            d.add_to(t, &plant.b[..N], &mut ds[..N]);
         }
     }
 
@@ -237,7 +274,7 @@ impl<'a> ClosedLoop<'a> {
     pub fn eval(&self, t: f64, s: &[f64], ds: &mut [f64]) {
         let (r, _) = self.model.reference.eval(t);
         self.slow_rhs(t, s, self.coupling(s), ds);
-        self.fast_rhs(s, &s[..self.layout.n], r, ds);
+        self.fast_rhs(s, &self.measured(t, s), r, ds);
     }
 
     /// The derivative of the whole loop with the plant's input `u_in` given (the delayed
@@ -246,12 +283,14 @@ impl<'a> ClosedLoop<'a> {
     pub fn eval_with_input(&self, t: f64, s: &[f64], u_in: f64, ds: &mut [f64]) {
         let (r, _) = self.model.reference.eval(t);
         let n = self.layout.n;
+        let xm = self.measured(t, s);
+        // The coupling `c` for which `slow_rhs` forms `c − kmᵀx_m = u_in`.
         let c = match self.layout.ua {
             Some(i) => s[i],
-            None => u_in + dot(&self.model.plant.km[..n], &s[..n]),
+            None => u_in + dot(&self.model.plant.km[..n], &xm[..n]),
         };
         self.slow_rhs(t, s, c, ds);
-        self.fast_rhs(s, &s[..n], r, ds);
+        self.fast_rhs(s, &xm, r, ds);
         if let (Some(i), InputChannel::Lag { omega_a }) = (self.layout.ua, self.model.plant.channel)
         {
             ds[i] = omega_a * (u_in - s[i]);

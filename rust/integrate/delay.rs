@@ -11,7 +11,7 @@
 
 use super::closed_loop::{ClosedLoop, MAX_STATE};
 use super::system::System;
-use crate::num::dot;
+use crate::num::{dot, MAX_N};
 
 /// The history of `u` and `u̇` on the grid `t_j = j·h`, kept for the last `τ/h + 3` points.
 #[derive(Debug, Clone)]
@@ -82,8 +82,15 @@ impl DelayLine {
         let n = l.n;
         let km = &cl.model.plant.km[..n];
         let du_ad = cl.model.l1.filter.output(&ds[l.xi..l.xi + l.xi_len], 0.0);
-        let u = cl.total_input(s);
-        self.push(j, u, du_ad - dot(km, &ds[..n]));
+        let u = cl.control(t, s);
+        let mut du = du_ad - dot(km, &ds[..n]);
+        if let Some(nz) = &cl.model.signals.noise {
+            // The controller differentiates the measured state: ẋ + ṅ.
+            let (mut v, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
+            nz.value_rate(t, &mut v, &mut rate);
+            du -= dot(km, &rate[..n]);
+        }
+        self.push(j, u, du);
     }
 
     /// The coupling signal [`ClosedLoop::slow_rhs`] reads at time `t` when the input is
@@ -91,7 +98,10 @@ impl DelayLine {
     pub fn coupling(&self, cl: &ClosedLoop<'_>, t: f64, s: &[f64]) -> f64 {
         match cl.layout.ua {
             Some(i) => s[i],
-            None => self.at(t) + dot(&cl.model.plant.km[..cl.layout.n], &s[..cl.layout.n]),
+            None => {
+                let x = cl.measured(t, s);
+                self.at(t) + dot(&cl.model.plant.km[..cl.layout.n], &x[..cl.layout.n])
+            }
         }
     }
 }

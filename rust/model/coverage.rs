@@ -59,9 +59,10 @@ pub struct Shape {
     pub macro_step: f64,
     /// The input channel is the lag `ω_a/(s + ω_a)`.
     pub lag_channel: bool,
-    /// The first jump of the reference after `t = 0` within the horizon, s.
+    /// The first jump of the reference or the disturbance after `t = 0` within the
+    /// horizon, s.
     pub late_jump: Option<f64>,
-    /// Start-up tracking error `|r(0)|` (plant at rest).
+    /// Start-up tracking error `|r(0) − c x(0)|`.
     pub start_error: f64,
     /// Rate `ω_a` of the lag input channel, rad/s (0 for other channels).
     pub lag_rate: f64,
@@ -102,7 +103,7 @@ pub fn uncovered(shape: &Shape) -> Option<String> {
     }
     if let Some(t) = shape.late_jump {
         return Some(format!(
-            "the reference jumps at t = {t} s after the start, which the multirate \
+            "the reference or the disturbance jumps at t = {t} s after the start, which the multirate \
              integrator is not checked accurate on"
         ));
     }

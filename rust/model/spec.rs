@@ -5,6 +5,7 @@ use super::integrator::{IntegratorSpec, MultirateSettings};
 use super::nonlinearity::{Drive, Nonlinearity};
 use super::plant::InputChannel;
 use super::reference::Reference;
+use super::signals::SignalsSpec;
 use crate::control::design::Pole;
 use crate::error::{CoreError, Result};
 
@@ -86,6 +87,8 @@ pub struct ModelSpec {
     /// Objective weights `J = Σ γ₁ e² + γ₂ u²`.
     pub gamma1: f64,
     pub gamma2: f64,
+    /// Initial states, disturbance and sensor noise (all absent by default).
+    pub signals: SignalsSpec,
 }
 
 impl ModelSpec {
@@ -156,6 +159,7 @@ impl ModelSpec {
             sample_dt: 0.01,
             gamma1: 1.0,
             gamma2: 1e-3,
+            signals: SignalsSpec::default(),
         })
     }
 }

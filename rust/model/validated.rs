@@ -10,6 +10,7 @@ use super::integrator::{validate_multirate, IntegratorSpec, STARTUP_DECAYS};
 use super::l1::L1Controller;
 use super::plant::{InputChannel, Plant, Unmodeled};
 use super::reference::Reference;
+use super::signals::Signals;
 use super::spec::{Feedback, ModelSpec, PlantSpec, ScheduleSpec};
 use crate::control::design;
 use crate::control::lti::Siso;
@@ -33,6 +34,9 @@ pub struct Timing {
     pub ticks_per_step: u64,
     /// Ticks of the careful start-up phase (0 for RK4).
     pub startup_ticks: u64,
+    /// Ticks per hold period of the sensor noise (0 without noise): the multirate scheme
+    /// never steps across a hold instant, where the noise's rate jumps.
+    pub ticks_per_noise: u64,
 }
 
 /// A validated, designed model: immutable, `Send + Sync`, shared by all threads of a batch.
@@ -42,6 +46,8 @@ pub struct Model {
     pub l1: L1Controller,
     pub schedule: ScheduleSpec,
     pub reference: Reference,
+    /// Initial states, disturbance and sensor noise.
+    pub signals: Signals,
     pub timing: Timing,
     /// The integrator the runs use: the one asked for, or RK4 at `dt` when the multirate
     /// scheme was asked for with `fallback` on a shape it is not shown accurate on.
@@ -191,6 +197,7 @@ fn validate_timing(spec: &ModelSpec, slowest_pole: f64) -> Result<Timing> {
         ticks_per_gain,
         ticks_per_step,
         startup_ticks,
+        ticks_per_noise: 0,
     })
 }
 
@@ -278,11 +285,18 @@ fn build_plant(p: &PlantSpec) -> Result<DesignedPlant> {
     Ok((plant, a, b, c))
 }
 
-/// `plant.input_delay`: finite and ≥ 0; a positive delay needs the RK4 integrator the runs
-/// use (the multirate scheme does not carry a delay line; with `fallback` it hands a
-/// delayed model to RK4, see [`fallback_reason`]) and at least one step `dt`, so that
-/// every delayed value an RK4 stage reads is already in the history (docs/MODEL.md §1).
-fn check_input_delay(plant: &PlantSpec, integrator: &IntegratorSpec, tick: f64) -> Result<()> {
+/// `plant.input_delay`: finite, ≥ 0 and below the horizon; a positive delay needs at
+/// least one tick (`dt` for RK4, the start-up step for the multirate scheme), so that
+/// every delayed value a stage reads is already in the history, and on the multirate
+/// scheme a lag input channel, through which alone the delayed input reaches the plant
+/// there (with `fallback`, a delayed model without a lag runs RK4, see
+/// [`fallback_reason`]) (docs/MODEL.md §1).
+fn check_input_delay(
+    plant: &PlantSpec,
+    integrator: &IntegratorSpec,
+    tick: f64,
+    t_end: f64,
+) -> Result<()> {
     let tau = plant.input_delay;
     let field = "plant.input_delay";
     check_finite(field, tau)?;
@@ -296,26 +310,67 @@ fn check_input_delay(plant: &PlantSpec, integrator: &IntegratorSpec, tick: f64) 
     if tau == 0.0 {
         return Ok(());
     }
-    if !matches!(integrator, IntegratorSpec::Rk4) {
+    if !(tau < t_end) {
+        return Err(CoreError::OutOfRange {
+            field: field.into(),
+            value: tau,
+            allowed: format!("< t_end = {t_end} s"),
+        });
+    }
+    let lag = matches!(plant.channel, InputChannel::Lag { .. });
+    if !lag && !matches!(integrator, IntegratorSpec::Rk4) {
         return Err(CoreError::invalid(
             field,
-            "a delay > 0 needs integrator kind = rk4, or multirate with fallback on (the \
-             multirate scheme has no delay line)",
+            "a delay > 0 on the multirate integrator needs the lag input channel; use \
+             integrator kind = rk4, or multirate with fallback on",
         ));
     }
     if !(tau >= tick) {
         return Err(CoreError::OutOfRange {
             field: field.into(),
             value: tau,
-            allowed: format!("0, or at least the integration step dt = {tick} s"),
+            allowed: format!("0, or at least the integration tick {tick} s"),
         });
     }
     Ok(())
 }
 
+/// The start-up tracking error `|r(0) − c x(0)|` (an `x0` of the wrong length counts as
+/// rest here; the signals' own check reports it).
+fn start_error(spec: &ModelSpec, plant: &Plant) -> f64 {
+    let x0 = &spec.signals.x0;
+    let y0 = if x0.len() == plant.n {
+        plant.output(x0)
+    } else {
+        0.0
+    };
+    (spec.reference.eval(0.0).0 - y0).abs()
+}
+
+/// Ticks per noise hold period on the grid of `timing`, 0 without noise.
+fn noise_ticks(signals: &Signals, timing: &Timing) -> Result<u64> {
+    match &signals.noise {
+        None => Ok(0),
+        Some(nz) => ratio("sensor.noise.noise_dt", nz.noise_dt(), timing.tick).map_err(|e| {
+            if matches!(e, CoreError::OutOfRange { .. }) {
+                return e;
+            }
+            CoreError::invalid(
+                "sensor.noise.noise_dt",
+                format!(
+                    "{} s must be a positive integer multiple of the integration tick {} s",
+                    nz.noise_dt(),
+                    timing.tick
+                ),
+            )
+        }),
+    }
+}
+
 /// Why a model asking for the multirate scheme (with `fallback`) runs RK4, or `None`.
 fn fallback_reason(
     spec: &ModelSpec,
+    signals: &Signals,
     plant: &Plant,
     am: &DMatrix<f64>,
     filter: &Siso,
@@ -326,13 +381,7 @@ fn fallback_reason(
     if !m.fallback {
         return None;
     }
-    if plant.input_delay > 0.0 {
-        return Some(
-            "multirate not used: the plant input is delayed (plant.input_delay > 0), and \
-             the multirate scheme has no delay line; RK4 at dt"
-                .into(),
-        );
-    }
+
     let mut poles = design::eigenvalues(am);
     // The unmodeled block is part of the slow half too.
     if let Some(u) = &plant.unmodeled {
@@ -349,10 +398,10 @@ fn fallback_reason(
             .reference
             .jump_times()
             .into_iter()
+            .chain(signals.jump_times())
             .filter(|&t| t > 0.0 && t < spec.t_end)
             .reduce(f64::min),
-        // The plant starts at rest, so the start-up error is r(0).
-        start_error: spec.reference.eval(0.0).0.abs(),
+        start_error: start_error(spec, plant),
         lag_rate: match plant.channel {
             InputChannel::Lag { omega_a } => omega_a,
             _ => 0.0,
@@ -365,12 +414,13 @@ fn fallback_reason(
 /// integrator (`timing` is the grid of the one asked for).
 fn chosen_integrator(
     spec: &ModelSpec,
+    signals: &Signals,
     plant: &Plant,
     am: &DMatrix<f64>,
     filter: &Siso,
     timing: Timing,
 ) -> Result<(IntegratorSpec, Option<String>, Timing)> {
-    Ok(match fallback_reason(spec, plant, am, filter) {
+    Ok(match fallback_reason(spec, signals, plant, am, filter) {
         Some(reason) => {
             let rk4 = ModelSpec {
                 integrator: IntegratorSpec::Rk4,
@@ -456,9 +506,11 @@ impl Model {
             sigma_set: ProjectionSet::symmetric(l1.sigma_bound, l1.eps),
             filter,
         };
-        let (integrator, integrator_note, timing) =
-            chosen_integrator(spec, &plant, &am, &controller.filter, timing)?;
-        check_input_delay(&spec.plant, &integrator, timing.tick)?;
+        let signals = spec.signals.build(n, spec.t_end)?;
+        let (integrator, integrator_note, mut timing) =
+            chosen_integrator(spec, &signals, &plant, &am, &controller.filter, timing)?;
+        check_input_delay(&spec.plant, &integrator, timing.tick, spec.t_end)?;
+        timing.ticks_per_noise = noise_ticks(&signals, &timing)?;
         let mut p_rows = Vec::with_capacity(n * n);
         for i in 0..n {
             for j in 0..n {
@@ -470,6 +522,7 @@ impl Model {
             l1: controller,
             schedule: spec.schedule.clone(),
             reference: spec.reference.clone(),
+            signals,
             timing,
             integrator,
             integrator_note,

@@ -13,7 +13,10 @@ use crate::expr::{Context, Expr};
 use crate::model::integrator::MultirateSettings;
 use crate::model::nonlinearity::{Drive, Nonlinearity};
 use crate::model::plant::InputChannel;
+use crate::model::disturbance::{DisturbanceShape, DisturbanceSpec};
+use crate::model::noise::NoiseSpec;
 use crate::model::reference::{Interpolation, Reference, Sampled};
+use crate::model::signals::SignalsSpec;
 use crate::model::{
     Feedback, IntegratorSpec, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec,
 };
@@ -392,6 +395,98 @@ fn integrator(s: &Section<'_>) -> Result<IntegratorSpec> {
     })
 }
 
+/// `plant.disturbance`: `kind` (`step`, `sine`, `chirp`, `expr`, `table`) and the keys that
+/// kind reads, with an optional `direction`.
+fn disturbance(s: &Section<'_>) -> Result<DisturbanceSpec> {
+    let kind = s.str("kind")?;
+    let shape = match kind.as_str() {
+        "step" => DisturbanceShape::Step {
+            amplitude: s.f64("amplitude")?,
+            start: s.f64("start")?,
+        },
+        "sine" => DisturbanceShape::Sine {
+            amplitude: s.f64("amplitude")?,
+            frequency: s.f64("frequency")?,
+            phase: s.f64("phase")?,
+        },
+        "chirp" => DisturbanceShape::Chirp {
+            amplitude: s.f64("amplitude")?,
+            frequency: s.f64("frequency")?,
+            frequency_end: s.f64("frequency_end")?,
+            duration: s.f64("duration")?,
+        },
+        "expr" => {
+            DisturbanceShape::Expr(expression(s, "expr", Context::Disturbance, &s.field("expr"))?)
+        }
+        "table" => DisturbanceShape::Table(Box::new(Sampled::new(
+            &s.path,
+            s.vec("times")?,
+            s.vec("values")?,
+            Interpolation::Linear,
+        )?)),
+        _ => {
+            return Err(unknown(
+                s.field("kind"),
+                &kind,
+                "step, sine, chirp, expr, table",
+            ))
+        }
+    };
+    Ok(DisturbanceSpec {
+        shape,
+        direction: match s.optional("direction") {
+            None => None,
+            Some(_) => Some(s.vec("direction")?),
+        },
+    })
+}
+
+/// `sensor.noise`.
+fn noise(s: &Section<'_>) -> Result<NoiseSpec> {
+    let opt = |key: &str| -> Result<Option<f64>> {
+        s.optional(key).map(|_| s.f64(key)).transpose()
+    };
+    Ok(NoiseSpec {
+        std: s.vec("std")?,
+        noise_dt: s.f64("noise_dt")?,
+        bandwidth: opt("bandwidth")?,
+        correlation_time: opt("correlation_time")?,
+        seed: s
+            .any("seed")?
+            .extract::<u64>()
+            .map_err(|_| CoreError::invalid(s.field("seed"), "must be an integer in [0, 2^64)"))?,
+    })
+}
+
+/// The signals of `plant.x0`, `plant.disturbance`, `l1.xhat0` and `sensor.noise`; each
+/// absent key is the default (rest, no disturbance, no noise).
+fn signals(top: &Section<'_>) -> Result<SignalsSpec> {
+    let plant = top.section("plant")?;
+    let l1 = top.section("l1")?;
+    let noise = match top.optional("sensor") {
+        None => None,
+        Some(v) => {
+            let sensor = section_of(&v, top.field("sensor"))?;
+            match sensor.optional("noise") {
+                None => None,
+                Some(n) => Some(noise(&section_of(&n, sensor.field("noise"))?)?),
+            }
+        }
+    };
+    Ok(SignalsSpec {
+        x0: match plant.optional("x0") {
+            None => Vec::new(),
+            Some(_) => plant.vec("x0")?,
+        },
+        xhat0: l1.optional("xhat0").map(|_| l1.vec("xhat0")).transpose()?,
+        disturbance: match plant.optional("disturbance") {
+            None => None,
+            Some(d) => Some(disturbance(&section_of(&d, plant.field("disturbance"))?)?),
+        },
+        noise,
+    })
+}
+
 /// Reads a full model spec from the dict written by `Scenario.to_core()`.
 pub fn model_spec(obj: &Bound<'_, PyAny>) -> Result<ModelSpec> {
     let s = section_of(obj, String::new())?;
@@ -416,5 +511,6 @@ pub fn model_spec(obj: &Bound<'_, PyAny>) -> Result<ModelSpec> {
         sample_dt: s.f64("sample_dt")?,
         gamma1: s.f64("gamma1")?,
         gamma2: s.f64("gamma2")?,
+        signals: signals(&s)?,
     })
 }

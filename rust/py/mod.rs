@@ -36,7 +36,7 @@ use model::PyModel;
 
 /// Simulates `model` with the fixed gain (`system=None`) or a fuzzy system; returns a
 /// dict of numpy arrays (`t, r, y, e, u, u_ad, k, x, x_hat, omega_hat, theta_hat,
-/// sigma_hat`), `cost`, `metrics`, `diverged`, `t_diverged`.
+/// sigma_hat, noise`), `cost`, `metrics`, `diverged`, `t_diverged`.
 #[pyfunction]
 #[pyo3(signature = (model, system=None, record=true))]
 fn simulate<'py>(
@@ -62,6 +62,7 @@ fn simulate<'py>(
         ("tv_u", mt.tv_u),
         ("k_min", mt.k_min),
         ("k_max", mt.k_max),
+        ("noise_rms", mt.noise_rms),
     ] {
         metrics.set_item(k, v)?;
     }
@@ -98,6 +99,7 @@ fn simulate<'py>(
         }
         d.set_item("x", PyArray1::from_vec(py, tr.x).reshape([ns, n])?)?;
         d.set_item("x_hat", PyArray1::from_vec(py, tr.x_hat).reshape([ns, n])?)?;
+        d.set_item("noise", PyArray1::from_vec(py, tr.noise).reshape([ns, n])?)?;
     }
     Ok(d)
 }

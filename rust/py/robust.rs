@@ -20,7 +20,7 @@ use super::interrupt::run_interruptible;
 use super::model::PyModel;
 
 /// The float metrics of one run, by the names `simulate` uses.
-fn float_metrics(m: &Metrics) -> [(&'static str, f64); 10] {
+fn float_metrics(m: &Metrics) -> [(&'static str, f64); 11] {
     [
         ("cost", m.cost),
         ("ise", m.ise),
@@ -32,6 +32,7 @@ fn float_metrics(m: &Metrics) -> [(&'static str, f64); 10] {
         ("tv_u", m.tv_u),
         ("k_min", m.k_min),
         ("k_max", m.k_max),
+        ("noise_rms", m.noise_rms),
     ]
 }
 

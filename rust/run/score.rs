@@ -41,6 +41,9 @@ pub struct Metrics {
     pub steps: u64,
     /// Controller sub-steps of the multirate scheme (0 for RK4).
     pub substeps: u64,
+    /// Root mean square of the sensor noise on the measured output, `cᵀn(t_k)`, at the
+    /// samples (0 without noise): the noise level the controller sees in `e`.
+    pub noise_rms: f64,
 }
 
 /// Online accumulator of [`Metrics`].
@@ -52,6 +55,7 @@ pub struct Scorer {
     j: f64,
     sum_e2: f64,
     sum_abs_e: f64,
+    sum_noise2: f64,
     prev_u: Option<f64>,
     m: Metrics,
 }
@@ -66,6 +70,7 @@ impl Scorer {
             j: 0.0,
             sum_e2: 0.0,
             sum_abs_e: 0.0,
+            sum_noise2: 0.0,
             prev_u: None,
             m: Metrics {
                 k_min: f64::INFINITY,
@@ -91,6 +96,12 @@ impl Scorer {
         self.m.k_min = self.m.k_min.min(k);
         self.m.k_max = self.m.k_max.max(k);
         self.m.n_samples += 1;
+    }
+
+    /// Adds the noise `cᵀn` on the measured output at the sample just taken.
+    #[inline]
+    pub fn sample_noise(&mut self, v: f64) {
+        self.sum_noise2 += v * v;
     }
 
     /// Whether the running cost is still finite.
@@ -122,6 +133,7 @@ impl Scorer {
         self.m.ise = self.sum_e2 * self.sample_dt;
         self.m.iae = self.sum_abs_e * self.sample_dt;
         self.m.rms_e = (self.sum_e2 / ns).sqrt();
+        self.m.noise_rms = (self.sum_noise2 / ns).sqrt();
         self.m.peak_abs_u = self.m.peak_abs_u.max(self.m.max_abs_u);
         if self.m.n_samples == 0 {
             self.m.k_min = 0.0;

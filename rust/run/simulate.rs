@@ -11,7 +11,7 @@ use crate::integrate::multirate::{MacroStep, Multirate};
 use crate::integrate::Rk4;
 use crate::model::schedule::{GainSchedule, Scheduler};
 use crate::model::{IntegratorSpec, Model, MultirateSettings};
-use crate::num::dot;
+use crate::num::{dot, MAX_N};
 
 /// A run stops as diverged when `‖x‖∞` exceeds this.
 pub const STATE_LIMIT: f64 = 1e6;
@@ -41,7 +41,9 @@ pub struct Trajectory {
     pub omega_hat: Vec<f64>,
     pub theta_hat: Vec<f64>,
     pub sigma_hat: Vec<f64>,
-    /// Plant order, the row width of `x` and `x_hat`.
+    /// `n_samples × n` sensor noise `n(t)` the controller measured (zeros without noise).
+    pub noise: Vec<f64>,
+    /// Plant order, the row width of `x`, `x_hat` and `noise`.
     pub n: usize,
 }
 
@@ -61,6 +63,7 @@ impl Trajectory {
             omega_hat: v(),
             theta_hat: v(),
             sigma_hat: v(),
+            noise: Vec::with_capacity(samples * n),
             n,
         }
     }
@@ -133,16 +136,18 @@ pub fn simulate(
         if fuzzy && i == next_gain && i < timing.n_ticks {
             next_gain += timing.ticks_per_gain;
             // ė = ṙ − c ẋ from the model itself, at the update instant; ẋ is the plant
-            // (slow) half of the right-hand side.
+            // (slow) half of the right-hand side. Both read the measured state: with
+            // sensor noise, e − c n and ė − c ṅ.
             let (r, dr) = model.reference.eval(t);
-            let e = r - model.plant.output(&s[..n]);
+            let (noise, noise_rate) = noise_at(model, t);
+            let e = r - model.plant.output(&s[..n]) - model.plant.output(&noise[..n]);
             let c = match &stepper {
                 Stepper::Rk4Delayed(_, line) => line.coupling(&cl, t, &s),
                 _ => cl.coupling(&s),
             };
             let d = sched.gain(e, || {
                 cl.slow_rhs(t, &s, c, &mut scratch);
-                dr - dot(&model.plant.c[..n], &scratch[..n])
+                dr - dot(&model.plant.c[..n], &scratch[..n]) - model.plant.output(&noise_rate[..n])
             });
             cl.k = d.k;
             no_rule += d.no_rule as u64;
@@ -153,8 +158,11 @@ pub fn simulate(
             let (r, _) = model.reference.eval(t);
             let y = model.plant.output(&s[..n]);
             let u_ad = cl.u_ad(&s);
-            let u = model.plant.total_input(u_ad, &s[..n]);
+            let u = cl.control(t, &s);
+            // J reads the true output; the noise on the measured output is reported apart.
             scorer.sample(r - y, u, cl.k);
+            let (noise, _) = noise_at(model, t);
+            scorer.sample_noise(model.plant.output(&noise[..n]));
             if let Some(tr) = traj.as_mut() {
                 let l = &cl.layout;
                 tr.t.push(t);
@@ -169,6 +177,7 @@ pub fn simulate(
                 tr.omega_hat.push(s[l.est]);
                 tr.theta_hat.push(s[l.est + 1]);
                 tr.sigma_hat.push(s[l.est + 2]);
+                tr.noise.extend_from_slice(&noise[..n]);
             }
             // A cost that is no longer finite (huge weights, an output or reference that
             // overflows) is a run the objective cannot rank: flagged like a divergence,
@@ -188,16 +197,21 @@ pub fn simulate(
         if fuzzy {
             span = span.min(next_gain - i);
         }
+        if timing.ticks_per_noise > 0 {
+            // Nor across a hold instant of the noise, where its rate jumps.
+            span = span.min(timing.ticks_per_noise - i % timing.ticks_per_noise);
+        }
+        let t_next = (i + span) as f64 * tick;
         let peak_u = match &mut stepper {
             Stepper::Rk4(rk) => {
                 rk.step(&cl, t, tick, &mut s);
-                cl.total_input(&s).abs()
+                cl.control(t_next, &s).abs()
             }
             Stepper::Rk4Delayed(rk, line) => {
                 // RK4 steps are one tick, so the history grid is the tick grid.
                 line.record(&cl, i, t, &s);
                 rk.step(&DelayedLoop { cl: &cl, line }, t, tick, &mut s);
-                cl.total_input(&s).abs()
+                cl.control(t_next, &s).abs()
             }
             Stepper::Multirate(mr, set) => {
                 if careful_windows.iter().any(|&(a, _)| a == i) {
@@ -218,7 +232,7 @@ pub fn simulate(
                 };
                 let out = mr.step(&cl, t, step, &mut s);
                 substeps += out.substeps;
-                out.peak_u.max(cl.total_input(&s).abs())
+                out.peak_u.max(cl.control(t_next, &s).abs())
             }
         };
         clamps += cl.clamp_estimates(&mut s) as u64;
@@ -250,15 +264,25 @@ pub fn simulate(
     })
 }
 
+/// The sensor noise `n(t)` and its rate (zeros without noise).
+fn noise_at(model: &Model, t: f64) -> ([f64; MAX_N], [f64; MAX_N]) {
+    let (mut v, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
+    if let Some(nz) = &model.signals.noise {
+        nz.value_rate(t, &mut v, &mut rate);
+    }
+    (v, rate)
+}
+
 /// Tick ranges integrated carefully by the multirate scheme: the start-up transient and
-/// the same span after each jump of the reference.
+/// the same span after each jump of the reference or the disturbance.
 fn careful_windows(model: &Model) -> Vec<(u64, u64)> {
     let t = model.timing;
     if t.startup_ticks == 0 {
         return Vec::new();
     }
     let mut w = vec![(0, t.startup_ticks)];
-    for start in model.reference.jump_times() {
+    let jumps = model.reference.jump_times().into_iter();
+    for start in jumps.chain(model.signals.jump_times()) {
         if start > 0.0 && start < t.t_end {
             // Land the careful phase on a macro-step boundary at or before the jump.
             let a = ((start / t.tick).floor() as u64) / t.ticks_per_step * t.ticks_per_step;

@@ -79,7 +79,12 @@ fn input_delay_is_checked() {
     }
     spec.plant.input_delay = 0.5 * spec.dt;
     assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("at least"));
+    spec.plant.input_delay = spec.t_end;
+    assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("< t_end"));
+    // The multirate scheme carries the delay through the lag; without one it refuses.
     spec.plant.input_delay = 1e-3;
     spec.integrator = settings(1.0);
-    assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("rk4"));
+    assert!(Model::new(&spec).is_ok());
+    spec.plant.channel = crate::model::plant::InputChannel::Identity;
+    assert!(format!("{}", Model::new(&spec).unwrap_err()).contains("lag input channel"));
 }

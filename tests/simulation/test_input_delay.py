@@ -45,15 +45,17 @@ def test_bad_delay_is_a_typed_error(tau, match):
     assert isinstance(info.value, ValueError)
 
 
-def test_multirate_hands_a_delayed_model_to_rk4():
+def test_multirate_carries_the_delay_through_the_lag():
     sc = delayed(fuzzy_l1.paper_scenario(1, t_end=0.2, integrator="multirate"), 1e-3)
     res = fuzzy_l1.simulate(sc)
-    assert res.integrator == "rk4" and "delayed" in res.integrator_note
-    strict = dataclasses.replace(
-        sc.integrator, fallback=False
-    )  # the scheme itself has no delay line
-    with pytest.raises(fuzzy_l1.FuzzyL1Error, match="rk4"):
-        dataclasses.replace(sc, integrator=strict)
+    assert res.integrator == "multirate" and res.integrator_note is None
+    # Without a lag the delayed input would reach the plant's macro step directly: RK4
+    # with the fallback, refused without it.
+    ident = dataclasses.replace(sc.plant, input_channel=fuzzy_l1.InputChannel(kind="identity"))
+    assert fuzzy_l1.simulate(dataclasses.replace(sc, plant=ident)).integrator == "rk4"
+    strict = dataclasses.replace(sc.integrator, fallback=False)
+    with pytest.raises(fuzzy_l1.FuzzyL1Error, match="lag input channel"):
+        dataclasses.replace(sc, plant=ident, integrator=strict)
 
 
 def reference_loop_dde(sc, k, tau, t):

@@ -28,6 +28,12 @@ from .._model.scenario import (
     Unmodeled,
 )
 from ..errors import ConfigError, FuzzyL1Error, ScenarioFileError
+from .signal_tables import (
+    disturbance_from_table,
+    disturbance_table,
+    sensor_from_table,
+    sensor_table,
+)
 from .toml import Table
 
 __all__ = ["FORMAT", "scenario_to_table", "scenario_from_table", "with_file"]
@@ -36,7 +42,7 @@ __all__ = ["FORMAT", "scenario_to_table", "scenario_from_table", "with_file"]
 FORMAT = 1
 
 TOP_KEYS = ("format", "name", "t_end", "dt", "sample_dt", "gamma1", "gamma2")
-SECTIONS = ("plant", "l1", "schedule", "reference", "integrator")
+SECTIONS = ("plant", "l1", "schedule", "reference", "integrator", "sensor")
 CHANNEL_FIELDS: dict[Literal["identity", "lag", "gain"], tuple[str, ...]] = {
     "identity": (),
     "lag": ("omega_a",),
@@ -55,7 +61,17 @@ INTEGRATOR_FIELDS: dict[Literal["rk4", "multirate"], tuple[str, ...]] = {
         "fallback",
     ),
 }
-PLANT_KEYS = ("A", "b", "c", "poles", "km", "nonlinearity", "nonlinearity_weights", "input_delay")
+PLANT_KEYS = (
+    "A",
+    "b",
+    "c",
+    "poles",
+    "km",
+    "nonlinearity",
+    "nonlinearity_weights",
+    "input_delay",
+    "x0",
+)
 L1_KEYS = tuple(f.name for f in dataclasses.fields(L1Settings))
 SCHEDULE_KEYS = tuple(f.name for f in dataclasses.fields(GainScheduleSettings))
 
@@ -112,6 +128,7 @@ def scenario_to_table(sc: Scenario) -> dict[str, Any]:
     nl_keys: tuple[str, ...] = ("nonlinearity_weights",) if p.nonlinearity == "linear" else ()
     # The delay is written only when set, so files without one stay as they were.
     nl_keys += ("input_delay",) if p.input_delay != 0.0 else ()
+    nl_keys += ("x0",)  # None (rest) is left out
     plant = _fields(p, ("A", "b", "c", "poles", "km", "nonlinearity", *nl_keys), "plant", "")
     ch = p.input_channel
     plant["input_channel"] = {
@@ -122,7 +139,10 @@ def scenario_to_table(sc: Scenario) -> dict[str, Any]:
         um = p.unmodeled
         keys = ("num", "den", "drive") + (("drive_weights",) if um.drive == "linear" else ())
         plant["unmodeled"] = _fields(um, keys, "plant.unmodeled", f"by drive {um.drive!r}")
+    if p.disturbance is not None:
+        plant["disturbance"] = disturbance_table(p.disturbance, _fields)
     integ = sc.integrator
+    sensor = sensor_table(sc.sensor, _fields)
     return {
         "format": FORMAT,
         "name": sc.name,
@@ -141,6 +161,7 @@ def scenario_to_table(sc: Scenario) -> dict[str, Any]:
                 integ, INTEGRATOR_FIELDS[integ.kind], "integrator", f"by kind {integ.kind!r}"
             ),
         },
+        **({} if sensor is None else {"sensor": sensor}),
     }
 
 
@@ -186,7 +207,7 @@ def _is_num(x: Any) -> bool:
 
 
 def _plant(t: Table) -> Plant:
-    t.check((*PLANT_KEYS, "input_channel", "unmodeled"))
+    t.check((*PLANT_KEYS, "input_channel", "unmodeled", "disturbance"))
     for k in ("A", "b", "c", "nonlinearity"):
         t.require(k)
     nl = t.string("nonlinearity")
@@ -194,8 +215,11 @@ def _plant(t: Table) -> Plant:
         t.error("nonlinearity_weights", 'used only with nonlinearity = "linear"')
     keys = ("A", "b", "c", "km", "nonlinearity_weights")
     kw: dict[str, Any] = {k: t.get(k) for k in keys}
-    if t.has("input_delay"):
-        kw["input_delay"] = t.get("input_delay")
+    for k in ("input_delay", "x0"):
+        if t.has(k):
+            kw[k] = t.get(k)
+    if t.has("disturbance"):
+        kw["disturbance"] = disturbance_from_table(t.sub("disturbance"), _kind)
     kw["nonlinearity"] = nl
     kw["poles"] = _poles(t) if t.has("poles") else None
     if not t.has("input_channel"):
@@ -278,6 +302,8 @@ def scenario_from_table(doc: Table, base: Path, extra_sections: tuple[str, ...] 
     kw["reference"] = _reference(doc.sub("reference"), base)
     if doc.has("integrator"):
         kw["integrator"] = _integrator(doc.sub("integrator"))
+    if doc.has("sensor"):
+        kw["sensor"] = sensor_from_table(doc.sub("sensor"))
     return Scenario(**kw)
 
 

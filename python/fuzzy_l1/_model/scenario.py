@@ -26,6 +26,7 @@ from .._checks import is_real_number, number, real_array
 from .._native import _core
 from ..errors import ConfigError, ShapeError
 from .reference import Reference
+from .signals import Disturbance, Sensor, SensorNoise
 
 __all__ = [
     "InputChannel",
@@ -36,6 +37,9 @@ __all__ = [
     "Reference",
     "Integrator",
     "Scenario",
+    "Disturbance",
+    "Sensor",
+    "SensorNoise",
 ]
 
 
@@ -183,7 +187,9 @@ class Plant:
     (``"2*x1^2 + x2*cos(x2^2)"``); there ``u`` is the input the plant actually receives,
     ``W{u}`` (the lag state for a lag channel). ``input_delay`` τ ≥ 0 (s): a transport
     delay of ``u`` at the plant input, ``W{u(t − τ)}`` with ``u = 0`` before ``t = 0``;
-    τ > 0 needs the RK4 integrator and τ ≥ ``dt`` (docs/MODEL.md §1).
+    τ > 0 needs at least one integration tick, less than ``t_end``, and on the multirate
+    integrator the lag channel (docs/MODEL.md §1). ``x0``: the initial state (length n,
+    default zeros). ``disturbance``: an external :class:`Disturbance` ``d(t)``.
     """
 
     A: tuple[tuple[float, ...], ...] = ((0.0, 1.0), (0.0, 0.0))
@@ -196,9 +202,17 @@ class Plant:
     nonlinearity: str = "paper1"
     nonlinearity_weights: tuple[float, ...] | None = None
     input_delay: float = 0.0
+    x0: tuple[float, ...] | None = None
+    disturbance: Disturbance | None = None
 
     def __post_init__(self) -> None:
         _normalise_numbers(self, "plant.", ("input_delay",))
+        if self.x0 is not None:
+            _set(self, "x0", _floats(self.x0, "plant.x0", 1))
+        if self.disturbance is not None and not isinstance(self.disturbance, Disturbance):
+            raise ConfigError(
+                "plant.disturbance: expected a Disturbance", field="plant.disturbance"
+            )
         _set(self, "A", _floats(self.A, "plant.A", 2))
         _set(self, "b", _floats(self.b, "plant.b", 1))
         _set(self, "c", _floats(self.c, "plant.c", 1))
@@ -233,6 +247,14 @@ class Plant:
         """Plant order."""
         return len(self.b)
 
+    def filled(self, name: str) -> Any:
+        """The value of field ``name`` with a default of ``None`` spelled out (``x0``:
+        zeros), so that one entry of it can be varied (``plant.x0[1]``)."""
+        value = getattr(self, name)
+        if name == "x0" and value is None:
+            return (0.0,) * self.n
+        return value
+
     def to_core(self) -> dict[str, Any]:
         nl = _signal_core(self.nonlinearity, NONLINEARITY_KINDS)
         if self.nonlinearity == "linear":
@@ -247,6 +269,8 @@ class Plant:
             "unmodeled": None if self.unmodeled is None else self.unmodeled.to_core(),
             "nonlinearity": nl,
             "input_delay": self.input_delay,
+            "x0": None if self.x0 is None else list(self.x0),
+            "disturbance": None if self.disturbance is None else self.disturbance.to_core(),
         }
 
 
@@ -257,7 +281,8 @@ class L1Settings:
     ``gamma``: adaptation gain Γ. ``Q``: Lyapunov weight (n × n, SPD). Parameter sets:
     ``omega_bounds = (ω_l, ω_u)`` with ``0 < ω_l < ω_u``, ``|θ̂| ≤ theta_bound``,
     ``|σ̂| ≤ sigma_bound``; ``eps``: projection tolerance. ``filter_num/den``: the
-    strictly proper ``D(s)`` (highest power first; default ``1/s``).
+    strictly proper ``D(s)`` (highest power first; default ``1/s``). ``xhat0``: the
+    predictor's initial state (length n; default: equal to ``Plant.x0``).
     """
 
     gamma: float = 1e6
@@ -268,9 +293,12 @@ class L1Settings:
     eps: float = 0.1
     filter_num: tuple[float, ...] = (1.0,)
     filter_den: tuple[float, ...] = (1.0, 0.0)
+    xhat0: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         _normalise_numbers(self, "l1.", ("gamma", "theta_bound", "sigma_bound", "eps"))
+        if self.xhat0 is not None:
+            _set(self, "xhat0", _floats(self.xhat0, "l1.xhat0", 1))
         if self.Q is not None:
             _set(self, "Q", _floats(self.Q, "l1.Q", 2))
         bounds = _floats(self.omega_bounds, "l1.omega_bounds", 1)
@@ -294,6 +322,7 @@ class L1Settings:
             "eps": self.eps,
             "filter_num": list(self.filter_num),
             "filter_den": list(self.filter_den),
+            "xhat0": None if self.xhat0 is None else list(self.xhat0),
         }
 
 
@@ -393,6 +422,7 @@ class Scenario:
     ``sample_dt`` and ``schedule.gain_period`` must be integer multiples of ``dt`` (RK4)
     or of ``integrator.startup_step`` (multirate; and of ``dt`` too where the multirate
     scheme may fall back to RK4). ``integrator`` defaults to the multirate scheme.
+    ``sensor``: what the controller measures (:class:`Sensor`; noise-free by default).
     """
 
     name: str = "custom"
@@ -406,6 +436,7 @@ class Scenario:
     gamma1: float = 1.0
     gamma2: float = 1e-3
     integrator: Integrator = field(default_factory=Integrator)
+    sensor: Sensor = field(default_factory=Sensor)
     #: The compiled core model, set per instance in ``__post_init__``; declared as a
     #: ``ClassVar`` so that it stays out of the fields (``asdict``, ``==``, pickling).
     _model: ClassVar[_core.Model]
@@ -417,6 +448,7 @@ class Scenario:
             ("schedule", GainScheduleSettings),
             ("reference", Reference),
             ("integrator", Integrator),
+            ("sensor", Sensor),
         ):
             if not isinstance(getattr(self, name), cls):
                 raise ConfigError(f"{name}: expected a {cls.__name__}", field=name)
@@ -451,6 +483,7 @@ class Scenario:
             "sample_dt": self.sample_dt,
             "gamma1": self.gamma1,
             "gamma2": self.gamma2,
+            "sensor": self.sensor.to_core(),
         }
 
     def to_dict(self) -> dict[str, Any]:
@@ -474,12 +507,22 @@ class Scenario:
         return text
 
     def describe(self) -> dict[str, Any]:
-        """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``."""
+        """The resolved design: ``km``, ``Am``, ``P``, ``kg`` and the poles of ``Am``; and
+        the resolved signals: ``x0`` and ``xhat0`` (length-n arrays), ``disturbance`` and
+        ``sensor_noise`` (their core layout, or ``None``)."""
         m = self.model
+        x0 = np.asarray(self.plant.filled("x0"), dtype=float)
+        xhat0 = x0 if self.l1.xhat0 is None else np.asarray(self.l1.xhat0, dtype=float)
         return {
             "km": np.asarray(m.km),
             "Am": np.asarray(m.am),
             "P": np.asarray(m.p),
             "kg": float(m.kg),
             "poles": np.asarray([complex(re, im) for re, im in m.poles]),
+            "x0": x0,
+            "xhat0": xhat0,
+            "disturbance": None
+            if self.plant.disturbance is None
+            else self.plant.disturbance.to_core(),
+            "sensor_noise": None if self.sensor.noise is None else self.sensor.noise.to_core(),
         }

@@ -32,6 +32,8 @@ WHOLE_SCENARIO = "scenario"
 _PART = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
 #: Cap on resampling, per draw, so that an uncertainty that is almost always invalid fails.
 MAX_RESAMPLE = 100
+#: The path of the sensor noise's seed, drawn per sample unless the uncertainty names it.
+NOISE_SEED = "sensor.noise.seed"
 
 Part = str | int
 
@@ -95,8 +97,14 @@ def _replace(obj: Any, tree: dict[Part, Any], prefix: str) -> Any:
         raise ConfigError(
             f"{prefix}: is {obj!r} in this scenario, nothing to vary below it", prefix
         )
+    # A default spelled as None (``plant.x0``) is filled in so that one entry can vary.
+    filled = getattr(obj, "filled", None)
     changes = {
-        str(part): _replace(getattr(obj, str(part)), sub, f"{prefix}.{part}".lstrip("."))
+        str(part): _replace(
+            filled(str(part)) if filled else getattr(obj, str(part)),
+            sub,
+            f"{prefix}.{part}".lstrip("."),
+        )
         if isinstance(sub, dict)
         else sub
         for part, sub in tree.items()
@@ -218,7 +226,12 @@ class Uncertainty:
         on_invalid: Literal["raise", "resample"] = "raise",
     ) -> Draws:
         """``n`` scenarios drawn from ``scenario``; with ``on_invalid="resample"`` an invalid
-        draw is drawn again (up to ``MAX_RESAMPLE`` times) and counted."""
+        draw is drawn again (up to ``MAX_RESAMPLE`` times) and counted.
+
+        When the scenario has sensor noise and the uncertainty does not name
+        ``sensor.noise.seed``, draw ``i`` gets its own noise seed, a function of the
+        scenario's seed and ``i`` alone (``rng`` is not consumed, so the other paths draw
+        the same values as without noise)."""
         if on_invalid not in ("raise", "resample"):
             raise ConfigError(
                 f"on_invalid: {on_invalid!r} is not 'raise' or 'resample'", "on_invalid"
@@ -236,7 +249,17 @@ class Uncertainty:
                     if on_invalid == "raise" or attempt == MAX_RESAMPLE:
                         raise
                     resampled += 1
-            scenarios.append(sc)
+            scenarios.append(self._reseed(sc, i))
             for p in self.paths:
                 values[p].append(v[p])
         return Draws(tuple(scenarios), values, resampled)
+
+    def _reseed(self, sc: Scenario, index: int) -> Scenario:
+        """``sc`` with the noise seed of draw ``index`` (unchanged without noise, or when
+        the seed is one of the paths)."""
+        noise = sc.sensor.noise
+        if noise is None or NOISE_SEED in self.paths:
+            return sc
+        seed = int(np.random.SeedSequence((noise.seed, index)).generate_state(1, np.uint64)[0])
+        sensor = dataclasses.replace(sc.sensor, noise=dataclasses.replace(noise, seed=seed))
+        return dataclasses.replace(sc, sensor=sensor)

@@ -34,6 +34,8 @@ pub(crate) struct Inputs {
     pub x_inf: f64,
     /// `kg · r`, the reference scaled by the feedforward gain.
     pub kg_r: f64,
+    /// The delayed plant input `u(t − τ)` that drives the lag (read only with a delay).
+    pub u_in: f64,
 }
 
 /// The controller block's constants for plant order `N`, with (`LAG`) or without an
@@ -53,6 +55,8 @@ pub(crate) struct FastBlock<const N: usize, const LAG: bool, const CANON: bool, 
     c_d: f64,
     a_d: f64,
     k: f64,
+    /// The plant input is delayed: the lag reads [`Inputs::u_in`] instead of `u`.
+    delayed: bool,
 }
 
 impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
@@ -98,6 +102,7 @@ impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
             c_d,
             a_d,
             k: cl.k,
+            delayed: m.plant.input_delay > 0.0,
         })
     }
 
@@ -124,7 +129,12 @@ impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
         let (x, e, xi) = (Self::X, Self::E, Self::XI);
         let u_ad = self.u_ad(f);
         if LAG {
-            d[0] = self.omega_a * ((u_ad - p.km_x) - f[0]);
+            let u = if self.delayed {
+                p.u_in
+            } else {
+                u_ad - p.km_x
+            };
+            d[0] = self.omega_a * (u - f[0]);
         }
         let mut xt_pb = -p.pb_x;
         for i in 0..N {

@@ -25,13 +25,15 @@
 //! [`crate::model::MultirateSettings`].
 
 mod fast_block;
+mod history;
 #[cfg(test)]
 mod tests;
 
 use fast_block::{Compact, FastBlock, Inputs};
+use history::InputHistory;
 
 use crate::integrate::closed_loop::{by_order, ClosedLoop, State, MAX_STATE};
-use crate::num::dot;
+use crate::num::{dot, MAX_N};
 
 /// Most controller sub-steps in one macro step; a run needing more is far outside any
 /// sensible regime and is left to the divergence check.
@@ -51,6 +53,8 @@ pub struct Multirate {
     slow_start: State,
     slow_rate_start: State,
     slow_rate_end: State,
+    /// The control's history when the plant input is delayed (`plant.input_delay > 0`).
+    delay: Option<InputHistory>,
 }
 
 /// Per-step options chosen by the caller (careful phase or not).
@@ -94,6 +98,7 @@ impl Multirate {
             slow_start: [0.0; MAX_STATE],
             slow_rate_start: [0.0; MAX_STATE],
             slow_rate_end: [0.0; MAX_STATE],
+            delay: (m.plant.input_delay > 0.0).then(|| InputHistory::new(m.plant.input_delay)),
         }
     }
 
@@ -153,6 +158,15 @@ impl Multirate {
         } else {
             0
         };
+        if let Some(hist) = self.delay.as_mut() {
+            // Sub-steps of at most τ/2, so that every delayed value a stage reads is
+            // already recorded; and the start of the record.
+            let per_tau = 2.0 * h / hist.tau();
+            substeps = substeps.max(per_tau as u64 + u64::from((per_tau as u64 as f64) < per_tau));
+            if hist.is_empty() {
+                hist.push(t, cl.control(t, s));
+            }
+        }
         substeps = substeps.clamp(2, MAX_SUBSTEPS);
         substeps += substeps % 2;
 
@@ -163,7 +177,10 @@ impl Multirate {
             cl.slow_rhs(t + h, s, coupling[2], &mut self.slow_rate_end);
             // Controller sub-steps over the plant's Hermite interpolant.
             s[se..dim].copy_from_slice(&fast_start[se..dim]);
-            let (peak, c_mid) = self.pass(cl, h, substeps, r_ends, s);
+            if let Some(hist) = self.delay.as_mut() {
+                hist.rewind(t);
+            }
+            let (peak, c_mid) = self.pass(cl, t, h, substeps, r_ends, s);
             coupling[1] = c_mid;
             coupling[2] = cl.coupling(s);
             out.substeps += substeps;
@@ -227,37 +244,39 @@ impl Multirate {
     fn pass(
         &mut self,
         cl: &ClosedLoop<'_>,
+        t: f64,
         h: f64,
         substeps: u64,
         r_ends: [f64; 4],
         s: &mut State,
     ) -> (f64, f64) {
         let compact = match (cl.layout.n, cl.layout.ua.is_some()) {
-            (1, true) => self.compact_any::<1, true, 6>(cl, h, substeps, r_ends, s),
-            (2, true) => self.compact_any::<2, true, 7>(cl, h, substeps, r_ends, s),
-            (3, true) => self.compact_any::<3, true, 8>(cl, h, substeps, r_ends, s),
-            (4, true) => self.compact_any::<4, true, 9>(cl, h, substeps, r_ends, s),
-            (1, false) => self.compact_any::<1, false, 5>(cl, h, substeps, r_ends, s),
-            (2, false) => self.compact_any::<2, false, 6>(cl, h, substeps, r_ends, s),
-            (3, false) => self.compact_any::<3, false, 7>(cl, h, substeps, r_ends, s),
-            (4, false) => self.compact_any::<4, false, 8>(cl, h, substeps, r_ends, s),
+            (1, true) => self.compact_any::<1, true, 6>(cl, t, h, substeps, r_ends, s),
+            (2, true) => self.compact_any::<2, true, 7>(cl, t, h, substeps, r_ends, s),
+            (3, true) => self.compact_any::<3, true, 8>(cl, t, h, substeps, r_ends, s),
+            (4, true) => self.compact_any::<4, true, 9>(cl, t, h, substeps, r_ends, s),
+            (1, false) => self.compact_any::<1, false, 5>(cl, t, h, substeps, r_ends, s),
+            (2, false) => self.compact_any::<2, false, 6>(cl, t, h, substeps, r_ends, s),
+            (3, false) => self.compact_any::<3, false, 7>(cl, t, h, substeps, r_ends, s),
+            (4, false) => self.compact_any::<4, false, 8>(cl, t, h, substeps, r_ends, s),
             _ => None,
         };
         compact
-            .unwrap_or_else(|| by_order!(cl.layout.n, fast_pass, self, cl, h, substeps, r_ends, s))
+            .unwrap_or_else(|| by_order!(cl.layout.n, fast_pass, self, cl, t, h, substeps, r_ends, s))
     }
 
     /// [`Multirate::compact_pass`] in canonical form if the model has it, else general.
     fn compact_any<const N: usize, const LAG: bool, const F: usize>(
         &mut self,
         cl: &ClosedLoop<'_>,
+        t: f64,
         h: f64,
         substeps: u64,
         r_ends: [f64; 4],
         s: &mut State,
     ) -> Option<(f64, f64)> {
-        self.compact_pass::<N, LAG, true, F>(cl, h, substeps, r_ends, s)
-            .or_else(|| self.compact_pass::<N, LAG, false, F>(cl, h, substeps, r_ends, s))
+        self.compact_pass::<N, LAG, true, F>(cl, t, h, substeps, r_ends, s)
+            .or_else(|| self.compact_pass::<N, LAG, false, F>(cl, t, h, substeps, r_ends, s))
     }
 
     /// [`Multirate::fast_pass`] on the compact block, or `None` (nothing touched) when the
@@ -265,6 +284,7 @@ impl Multirate {
     fn compact_pass<const N: usize, const LAG: bool, const CANON: bool, const F: usize>(
         &mut self,
         cl: &ClosedLoop<'_>,
+        t: f64,
         h: f64,
         substeps: u64,
         r_ends: [f64; 4],
@@ -275,8 +295,19 @@ impl Multirate {
         let xc = self.plant_coefficients::<N>(h, s);
         let rc = hermite_coefficients(r_ends, h);
         let (km, pb, kg) = (&cl.model.plant.km, &cl.model.l1.pb, cl.model.l1.kg);
-        let at = |theta: f64| {
-            let x: [f64; N] = std::array::from_fn(|i| horner(&xc[i], theta));
+        let noise = cl.model.signals.noise.as_ref();
+        let mut hist = self.delay.take();
+        // The block reads the measured state: the plant's interpolant plus the noise,
+        // evaluated exactly at each instant.
+        let at = |theta: f64, hist: &Option<InputHistory>| {
+            let mut x: [f64; N] = std::array::from_fn(|i| horner(&xc[i], theta));
+            if let Some(nz) = noise {
+                let mut v = [0.0; MAX_N];
+                nz.value(t + theta * h, &mut v);
+                for i in 0..N {
+                    x[i] += v[i];
+                }
+            }
             let (mut km_x, mut pb_x, mut x_inf) = (0.0, 0.0, 0.0f64);
             for i in 0..N {
                 km_x += km[i] * x[i];
@@ -288,6 +319,7 @@ impl Multirate {
                 pb_x,
                 x_inf,
                 kg_r: kg * horner(&rc, theta),
+                u_in: hist.as_ref().map_or(0.0, |hs| hs.at(t + theta * h)),
             }
         };
         let mut f: Compact<F> = s[se..se + F].try_into().expect("F fast states");
@@ -295,19 +327,24 @@ impl Multirate {
         let hf = h * inv;
         let mid = substeps / 2;
         let (mut peak, mut c_mid) = (0.0f64, 0.0);
-        let mut p_prev = at(0.0);
+        let mut p_prev = at(0.0, &hist);
         let mut j = 0.0f64;
         for step in 1..=substeps {
-            let pm = at((j + 0.5) * inv);
-            let p1 = at((j + 1.0) * inv);
+            let pm = at((j + 0.5) * inv, &hist);
+            let p1 = at((j + 1.0) * inv, &hist);
             block.rk4(hf, [&p_prev, &pm, &p1], &mut f);
-            peak = peak.max((block.u_ad(&f) - p1.km_x).abs());
+            let u = block.u_ad(&f) - p1.km_x;
+            peak = peak.max(u.abs());
+            if let Some(hs) = hist.as_mut() {
+                hs.push(t + (j + 1.0) * inv * h, u);
+            }
             if step == mid {
                 c_mid = block.coupling(&f);
             }
             p_prev = p1;
             j += 1.0;
         }
+        self.delay = hist;
         s[se..se + F].copy_from_slice(&f);
         Some((peak, c_mid))
     }
@@ -322,6 +359,7 @@ impl Multirate {
     fn fast_pass<const N: usize>(
         &mut self,
         cl: &ClosedLoop<'_>,
+        t: f64,
         h: f64,
         substeps: u64,
         r_ends: [f64; 4],
@@ -333,22 +371,39 @@ impl Multirate {
         let inv = 1.0 / substeps as f64;
         let mid = substeps / 2;
         let (mut peak, mut c_mid) = (0.0f64, 0.0);
-        let mut x_prev: [f64; N] = std::array::from_fn(|i| xc[i][0]);
+        let signals = &cl.model.signals;
+        // The measured state at `θ`: the plant's interpolant plus the noise.
+        let at = |theta: f64| {
+            let x: [f64; N] = std::array::from_fn(|i| horner(&xc[i], theta));
+            signals.measured(t + theta * h, &x)
+        };
+        let mut x_prev: [f64; N] = at(0.0);
         let mut r_prev = rc[0];
         let mut j = 0.0f64;
+        let mut hist = self.delay.take();
+        let delayed = |hist: &Option<InputHistory>, theta: f64| {
+            hist.as_ref().map(|hs: &InputHistory| hs.at(t + theta * h))
+        };
+        let mut u_prev = delayed(&hist, 0.0);
         for step in 1..=substeps {
             let tm = (j + 0.5) * inv;
             let t1 = (j + 1.0) * inv;
-            let xm: [f64; N] = std::array::from_fn(|i| horner(&xc[i], tm));
-            let x1: [f64; N] = std::array::from_fn(|i| horner(&xc[i], t1));
+            let xm = at(tm);
+            let x1 = at(t1);
             let rm = horner(&rc, tm);
             let r1 = horner(&rc, t1);
-            self.fast_rk4::<N>(cl, h * inv, [&x_prev, &xm, &x1], [r_prev, rm, r1], s);
+            let (um, u1) = (delayed(&hist, tm), delayed(&hist, t1));
+            let u_in = u_prev.map(|a| [a, um.unwrap_or(0.0), u1.unwrap_or(0.0)]);
+            self.fast_rk4::<N>(cl, h * inv, [&x_prev, &xm, &x1], [r_prev, rm, r1], u_in, s);
             let mut u = cl.u_ad(s);
             for i in 0..N {
                 u -= km[i] * x1[i];
             }
             peak = peak.max(u.abs());
+            if let Some(hs) = hist.as_mut() {
+                hs.push(t + t1 * h, u);
+            }
+            u_prev = u1;
             if step == mid {
                 c_mid = cl.coupling(s);
             }
@@ -356,11 +411,13 @@ impl Multirate {
             r_prev = r1;
             j += 1.0;
         }
+        self.delay = hist;
         (peak, c_mid)
     }
 
     /// One RK4 sub-step of the fast block by `hf`, with the plant state and reference
-    /// given at the start, middle and end of the sub-step.
+    /// given at the start, middle and end of the sub-step; `u_in`, when given, is the
+    /// delayed plant input there, which drives the lag state instead of `u`.
     #[inline(always)]
     fn fast_rk4<const N: usize>(
         &mut self,
@@ -368,25 +425,39 @@ impl Multirate {
         hf: f64,
         x: [&[f64; N]; 3],
         r: [f64; 3],
+        u_in: Option<[f64; 3]>,
         s: &mut State,
     ) {
         let (se, dim) = (cl.layout.slow_end, cl.layout.dim);
         let half = 0.5 * hf;
         let [k1, k2, k3, k4] = &mut self.k;
         let tmp = &mut self.tmp;
+        let lag = match (cl.layout.ua, cl.model.plant.channel) {
+            (Some(i), crate::model::plant::InputChannel::Lag { omega_a }) => Some((i, omega_a)),
+            _ => None,
+        };
+        let delayed = |k: &mut State, st: &State, stage: usize| {
+            if let (Some(u), Some((i, w))) = (u_in, lag) {
+                k[i] = w * (u[stage] - st[i]);
+            }
+        };
         cl.fast_rhs_n::<N>(s, x[0], r[0], k1);
+        delayed(k1, s, 0);
         for i in se..dim {
             tmp[i] = s[i] + half * k1[i];
         }
         cl.fast_rhs_n::<N>(tmp, x[1], r[1], k2);
+        delayed(k2, tmp, 1);
         for i in se..dim {
             tmp[i] = s[i] + half * k2[i];
         }
         cl.fast_rhs_n::<N>(tmp, x[1], r[1], k3);
+        delayed(k3, tmp, 1);
         for i in se..dim {
             tmp[i] = s[i] + hf * k3[i];
         }
         cl.fast_rhs_n::<N>(tmp, x[2], r[2], k4);
+        delayed(k4, tmp, 2);
         let sixth = hf / 6.0;
         for i in se..dim {
             s[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);

@@ -45,17 +45,17 @@ fn compact_block_matches_the_general_path() {
         let r_ends = [ra, dra, rb, drb];
 
         let mut b = end;
-        let general = mr.fast_pass::<2>(&cl, h, 16, r_ends, &mut b);
+        let general = mr.fast_pass::<2>(&cl, t, h, 16, r_ends, &mut b);
         // The canonical-form and the general compact block, each against the general
         // right-hand side.
         for canon in [true, false] {
             let mut a = end;
             let lag = cl.layout.ua.is_some();
             let compact = match (canon, lag) {
-                (true, true) => mr.compact_pass::<2, true, true, 7>(&cl, h, 16, r_ends, &mut a),
-                (false, true) => mr.compact_pass::<2, true, false, 7>(&cl, h, 16, r_ends, &mut a),
-                (true, false) => mr.compact_pass::<2, false, true, 6>(&cl, h, 16, r_ends, &mut a),
-                (false, false) => mr.compact_pass::<2, false, false, 6>(&cl, h, 16, r_ends, &mut a),
+                (true, true) => mr.compact_pass::<2, true, true, 7>(&cl, t, h, 16, r_ends, &mut a),
+                (false, true) => mr.compact_pass::<2, true, false, 7>(&cl, t, h, 16, r_ends, &mut a),
+                (true, false) => mr.compact_pass::<2, false, true, 6>(&cl, t, h, 16, r_ends, &mut a),
+                (false, false) => mr.compact_pass::<2, false, false, 6>(&cl, t, h, 16, r_ends, &mut a),
             }
             .expect("the paper shapes are compact");
             let scale = a[..cl.layout.dim]
