@@ -154,7 +154,9 @@ impl<'a> ClosedLoop<'a> {
             return self.total_input(s);
         }
         let x = self.measured(t, s);
-        self.model.plant.total_input(self.u_ad(s), &x[..self.layout.n])
+        self.model
+            .plant
+            .total_input(self.u_ad(s), &x[..self.layout.n])
     }
 
     /// `u_ad` read from the filter state.
@@ -199,7 +201,9 @@ impl<'a> ClosedLoop<'a> {
         let w_in = match plant.channel {
             InputChannel::Lag { .. } => c,
             InputChannel::Identity => c - dot(&plant.km[..N], &self.model.signals.measured(t, x)),
-            InputChannel::Gain(g) => g * (c - dot(&plant.km[..N], &self.model.signals.measured(t, x))),
+            InputChannel::Gain(g) => {
+                g * (c - dot(&plant.km[..N], &self.model.signals.measured(t, x)))
+            }
         };
         let z = match &plant.unmodeled {
             Some(um) => {

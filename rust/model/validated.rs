@@ -381,7 +381,17 @@ fn fallback_reason(
     if !m.fallback {
         return None;
     }
-
+    if plant.input_delay > 0.0 {
+        // The scheme carries the delay (history of u at its sub-steps), but only small
+        // delays are shown accurate: on case 1 it agrees with RK4 to 1e-7 in J up to
+        // 4 ms, and at half the delay margin its sub-steps blow up once ω̂ reaches its
+        // projection bound, where RK4 does not.
+        return Some(
+            "multirate not used: the plant input is delayed (plant.input_delay > 0), which \
+             the multirate integrator is checked accurate on only for small delays; RK4 at dt"
+                .into(),
+        );
+    }
     let mut poles = design::eigenvalues(am);
     // The unmodeled block is part of the slow half too.
     if let Some(u) = &plant.unmodeled {

@@ -10,11 +10,11 @@ use pyo3::types::PyDict;
 use crate::control::design::Pole;
 use crate::error::{CoreError, Result};
 use crate::expr::{Context, Expr};
+use crate::model::disturbance::{DisturbanceShape, DisturbanceSpec};
 use crate::model::integrator::MultirateSettings;
+use crate::model::noise::NoiseSpec;
 use crate::model::nonlinearity::{Drive, Nonlinearity};
 use crate::model::plant::InputChannel;
-use crate::model::disturbance::{DisturbanceShape, DisturbanceSpec};
-use crate::model::noise::NoiseSpec;
 use crate::model::reference::{Interpolation, Reference, Sampled};
 use crate::model::signals::SignalsSpec;
 use crate::model::{
@@ -415,9 +415,12 @@ fn disturbance(s: &Section<'_>) -> Result<DisturbanceSpec> {
             frequency_end: s.f64("frequency_end")?,
             duration: s.f64("duration")?,
         },
-        "expr" => {
-            DisturbanceShape::Expr(expression(s, "expr", Context::Disturbance, &s.field("expr"))?)
-        }
+        "expr" => DisturbanceShape::Expr(expression(
+            s,
+            "expr",
+            Context::Disturbance,
+            &s.field("expr"),
+        )?),
         "table" => DisturbanceShape::Table(Box::new(Sampled::new(
             &s.path,
             s.vec("times")?,
@@ -443,9 +446,8 @@ fn disturbance(s: &Section<'_>) -> Result<DisturbanceSpec> {
 
 /// `sensor.noise`.
 fn noise(s: &Section<'_>) -> Result<NoiseSpec> {
-    let opt = |key: &str| -> Result<Option<f64>> {
-        s.optional(key).map(|_| s.f64(key)).transpose()
-    };
+    let opt =
+        |key: &str| -> Result<Option<f64>> { s.optional(key).map(|_| s.f64(key)).transpose() };
     Ok(NoiseSpec {
         std: s.vec("std")?,
         noise_dt: s.f64("noise_dt")?,

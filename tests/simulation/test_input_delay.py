@@ -45,15 +45,16 @@ def test_bad_delay_is_a_typed_error(tau, match):
     assert isinstance(info.value, ValueError)
 
 
-def test_multirate_carries_the_delay_through_the_lag():
+def test_multirate_hands_a_delayed_model_to_rk4():
     sc = delayed(fuzzy_l1.paper_scenario(1, t_end=0.2, integrator="multirate"), 1e-3)
     res = fuzzy_l1.simulate(sc)
-    assert res.integrator == "multirate" and res.integrator_note is None
-    # Without a lag the delayed input would reach the plant's macro step directly: RK4
-    # with the fallback, refused without it.
-    ident = dataclasses.replace(sc.plant, input_channel=fuzzy_l1.InputChannel(kind="identity"))
-    assert fuzzy_l1.simulate(dataclasses.replace(sc, plant=ident)).integrator == "rk4"
+    assert res.integrator == "rk4" and "delayed" in res.integrator_note
+    # Without the fallback the scheme carries the delay through the lag, and refuses a
+    # delay without one.
     strict = dataclasses.replace(sc.integrator, fallback=False)
+    own = fuzzy_l1.simulate(dataclasses.replace(sc, integrator=strict))
+    assert own.integrator == "multirate"
+    ident = dataclasses.replace(sc.plant, input_channel=fuzzy_l1.InputChannel(kind="identity"))
     with pytest.raises(fuzzy_l1.FuzzyL1Error, match="lag input channel"):
         dataclasses.replace(sc, plant=ident, integrator=strict)
 

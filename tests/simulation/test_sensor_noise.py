@@ -12,7 +12,7 @@ import pytest
 import fuzzy_l1 as f
 
 
-def noisy(sc, std=(0.01, 0.05), seed=11, **kw):
+def noisy(sc, std=(1e-3, 5e-3), seed=11, **kw):
     return dataclasses.replace(sc, sensor=f.Sensor(noise=f.SensorNoise(std=std, seed=seed, **kw)))
 
 
@@ -36,7 +36,7 @@ def test_same_seed_same_noise_for_every_integrator_and_step():
 def test_sample_statistics_match_the_stated_ones():
     """Hold instants every 1 ms, sampled every 10 ms: lag-1 samples are 10 hold periods
     apart, autocorrelation e^{−10 T_h/τ}; variance std² (AR(1) standard errors)."""
-    tau, sd = 8e-3, 0.2
+    tau, sd = 8e-3, 1e-3
     sc = noisy(f.paper_scenario(1, t_end=100.0), std=(sd, sd), correlation_time=tau)
     n = f.simulate(sc).noise[:, 0]
     rho = np.exp(-1e-2 / tau)
@@ -64,5 +64,5 @@ def test_noise_inflates_the_fuzzy_schedule_rate_input():
     sc = f.paper_scenario(1, t_end=2.0)
     g = f.PAPER_REFERENCE_PARAMS
     clean = f.simulate(sc, g)
-    dirty = f.simulate(noisy(sc, std=(0.02, 0.0), correlation_time=1e-3), g)
+    dirty = f.simulate(noisy(sc, std=(2e-3, 0.0), correlation_time=1e-3), g)
     assert np.std(np.diff(dirty.k)) > np.std(np.diff(clean.k))

@@ -106,7 +106,9 @@ def test_signals_roundtrip_through_a_scenario_file(tmp_path):
         plant=dataclasses.replace(
             sc1().plant,
             x0=(0.1, -0.2),
-            disturbance=f.Disturbance(kind="chirp", amplitude=0.5, frequency=1.0, frequency_end=4.0),
+            disturbance=f.Disturbance(
+                kind="chirp", amplitude=0.5, frequency=1.0, frequency_end=4.0
+            ),
         ),
         l1=dataclasses.replace(sc1().l1, xhat0=(0.0, 0.0)),
     )
@@ -121,7 +123,9 @@ def test_signals_roundtrip_through_a_scenario_file(tmp_path):
 def test_bad_signal_in_a_file_names_file_and_key(tmp_path):
     path = tmp_path / "bad.toml"
     sc1().to_toml(path)
-    path.write_text(path.read_text() + "\n[sensor.noise]\nstd = [0.1, 0.1]\ncorrelation_time = 0.0\n")
+    path.write_text(
+        path.read_text() + "\n[sensor.noise]\nstd = [0.1, 0.1]\ncorrelation_time = 0.0\n"
+    )
     with pytest.raises(f.FuzzyL1Error, match="sensor.noise.correlation_time") as info:
         f.Scenario.from_toml(path)
     assert str(path) in str(info.value)

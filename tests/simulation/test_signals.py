@@ -65,7 +65,7 @@ def d_to_y(sc, k):
     d = sc.describe()
     ss = signal.StateSpace(d["Am"], np.array(sc.plant.b)[:, None], np.array([sc.plant.c]), 0)
     tf = ss.to_tf()
-    num = np.polymul(tf.num.ravel(), [1.0, 0.0])
+    num = np.trim_zeros(np.polymul(tf.num.ravel(), [1.0, 0.0]), "f")
     den = np.polymul(tf.den, [1.0, k])
     return num, den
 

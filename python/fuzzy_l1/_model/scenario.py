@@ -187,8 +187,9 @@ class Plant:
     (``"2*x1^2 + x2*cos(x2^2)"``); there ``u`` is the input the plant actually receives,
     ``W{u}`` (the lag state for a lag channel). ``input_delay`` τ ≥ 0 (s): a transport
     delay of ``u`` at the plant input, ``W{u(t − τ)}`` with ``u = 0`` before ``t = 0``;
-    τ > 0 needs at least one integration tick, less than ``t_end``, and on the multirate
-    integrator the lag channel (docs/MODEL.md §1). ``x0``: the initial state (length n,
+    τ > 0 needs at least one integration tick and less than ``t_end``; the multirate
+    integrator runs it on RK4 with ``fallback`` on and needs the lag channel with it off
+    (docs/MODEL.md §1). ``x0``: the initial state (length n,
     default zeros). ``disturbance``: an external :class:`Disturbance` ``d(t)``.
     """
 

@@ -130,7 +130,7 @@ class SensorNoise:
         for name in ("bandwidth", "correlation_time"):
             if getattr(self, name) is not None:
                 _set(self, name, number(getattr(self, name), f"sensor.noise.{name}"))
-        seed = self.seed
+        seed: Any = self.seed
         if isinstance(seed, float) and seed.is_integer():
             seed = int(seed)  # a drawn value: distributions give floats
         if isinstance(seed, bool) or not hasattr(seed, "__index__") or not 0 <= int(seed) < 2**64:

@@ -129,11 +129,7 @@ impl<const N: usize, const LAG: bool, const CANON: bool, const F: usize>
         let (x, e, xi) = (Self::X, Self::E, Self::XI);
         let u_ad = self.u_ad(f);
         if LAG {
-            let u = if self.delayed {
-                p.u_in
-            } else {
-                u_ad - p.km_x
-            };
+            let u = if self.delayed { p.u_in } else { u_ad - p.km_x };
             d[0] = self.omega_a * (u - f[0]);
         }
         let mut xt_pb = -p.pb_x;

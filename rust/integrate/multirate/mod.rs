@@ -261,8 +261,9 @@ impl Multirate {
             (4, false) => self.compact_any::<4, false, 8>(cl, t, h, substeps, r_ends, s),
             _ => None,
         };
-        compact
-            .unwrap_or_else(|| by_order!(cl.layout.n, fast_pass, self, cl, t, h, substeps, r_ends, s))
+        compact.unwrap_or_else(|| {
+            by_order!(cl.layout.n, fast_pass, self, cl, t, h, substeps, r_ends, s)
+        })
     }
 
     /// [`Multirate::compact_pass`] in canonical form if the model has it, else general.

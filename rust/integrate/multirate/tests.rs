@@ -53,9 +53,15 @@ fn compact_block_matches_the_general_path() {
             let lag = cl.layout.ua.is_some();
             let compact = match (canon, lag) {
                 (true, true) => mr.compact_pass::<2, true, true, 7>(&cl, t, h, 16, r_ends, &mut a),
-                (false, true) => mr.compact_pass::<2, true, false, 7>(&cl, t, h, 16, r_ends, &mut a),
-                (true, false) => mr.compact_pass::<2, false, true, 6>(&cl, t, h, 16, r_ends, &mut a),
-                (false, false) => mr.compact_pass::<2, false, false, 6>(&cl, t, h, 16, r_ends, &mut a),
+                (false, true) => {
+                    mr.compact_pass::<2, true, false, 7>(&cl, t, h, 16, r_ends, &mut a)
+                }
+                (true, false) => {
+                    mr.compact_pass::<2, false, true, 6>(&cl, t, h, 16, r_ends, &mut a)
+                }
+                (false, false) => {
+                    mr.compact_pass::<2, false, false, 6>(&cl, t, h, 16, r_ends, &mut a)
+                }
             }
             .expect("the paper shapes are compact");
             let scale = a[..cl.layout.dim]
