@@ -1,5 +1,6 @@
 """Cost of the plant signals on the multirate path: paper case 1 (8 s) with and without
-all of them (x0, a sine disturbance, sensor noise, an input delay), timed side by side,
+all of them (x0, a sine disturbance, sensor noise; and an input delay of 3 ms with
+the fallback off), timed side by side,
 interleaved, best of ``--repeat``. Prints one markdown table; the ratio is what counts.
 
     python benches/signals_speed.py [--repeat 7]
@@ -24,8 +25,11 @@ def scenarios() -> dict[str, f.Scenario]:
     )
     noise = f.SensorNoise(std=(1e-3, 1e-2), correlation_time=5e-3, seed=1)
     signals = dataclasses.replace(base, plant=plant, sensor=f.Sensor(noise=noise))
+    # A delayed model runs RK4 unless the fallback is off (docs/MODEL.md §1).
     delayed = dataclasses.replace(
-        signals, plant=dataclasses.replace(signals.plant, input_delay=5e-3)
+        signals,
+        plant=dataclasses.replace(signals.plant, input_delay=3e-3),
+        integrator=dataclasses.replace(signals.integrator, fallback=False),
     )
     return {"none": base, "x0 + d + noise": signals, "x0 + d + noise + delay": delayed}
 

@@ -69,3 +69,10 @@ def test_robustness_study(tmp_path):
     assert "PSO robust" in stdout and "fixed k = 20" in stdout
     assert (tmp_path / "ROBUSTNESS_table.md").is_file()
     assert _is_png(tmp_path / "figures" / "robustness_distributions.png")
+
+
+def test_signals_study(tmp_path):
+    stdout = _run("signals_study.py", "--quick", "--out", str(tmp_path), cwd=tmp_path)
+    assert "PSO robust" in stdout and "fixed k = 20" in stdout and "noise rms" in stdout
+    assert (tmp_path / "SIGNALS_table.md").is_file()
+    assert _is_png(tmp_path / "figures" / "signals_distributions.png")

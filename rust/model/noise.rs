@@ -198,6 +198,20 @@ impl SensorNoise {
         }
     }
 
+    /// The noise from `t` on, within its hold interval, as `n(t + s) = g + off·e^{−s/τ}`:
+    /// writes `g` and `off` and returns `τ` (s). For a caller that steps through one
+    /// interval and multiplies the decay along instead of evaluating `exp` each time.
+    #[inline]
+    pub fn segment(&self, t: f64, g: &mut [f64; MAX_N], off: &mut [f64; MAX_N]) -> f64 {
+        let (k, e) = self.locate(t);
+        let row = k * self.n;
+        for i in 0..self.n {
+            g[i] = self.target[row + i];
+            off[i] = (self.start[row + i] - g[i]) * e;
+        }
+        self.tau
+    }
+
     /// `n(t)` and its rate `ṅ(t)` (the right-hand rate at a hold instant).
     #[inline]
     pub fn value_rate(&self, t: f64, out: &mut [f64; MAX_N], rate: &mut [f64; MAX_N]) {

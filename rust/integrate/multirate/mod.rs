@@ -296,17 +296,21 @@ impl Multirate {
         let xc = self.plant_coefficients::<N>(h, s);
         let rc = hermite_coefficients(r_ends, h);
         let (km, pb, kg) = (&cl.model.plant.km, &cl.model.l1.pb, cl.model.l1.kg);
-        let noise = cl.model.signals.noise.as_ref();
         let mut hist = self.delay.take();
-        // The block reads the measured state: the plant's interpolant plus the noise,
-        // evaluated exactly at each instant.
-        let at = |theta: f64, hist: &Option<InputHistory>| {
+        // The block reads the measured state: the plant's interpolant plus the noise. A
+        // macro step never crosses a hold instant of the noise, so over it the noise is
+        // `g + off·e^{−θh/τ}`; the decay is carried along the half-sub-step grid by one
+        // multiplication per point (equal to the closed form to rounding).
+        let (mut ng, mut noff) = ([0.0; MAX_N], [0.0; MAX_N]);
+        let noise = cl.model.signals.noise.as_ref().map(|nz| {
+            let tau = nz.segment(t, &mut ng, &mut noff);
+            (-0.5 * h / (substeps as f64 * tau)).exp()
+        });
+        let at = |theta: f64, decay: f64, hist: &Option<InputHistory>| {
             let mut x: [f64; N] = std::array::from_fn(|i| horner(&xc[i], theta));
-            if let Some(nz) = noise {
-                let mut v = [0.0; MAX_N];
-                nz.value(t + theta * h, &mut v);
+            if noise.is_some() {
                 for i in 0..N {
-                    x[i] += v[i];
+                    x[i] += ng[i] + noff[i] * decay;
                 }
             }
             let (mut km_x, mut pb_x, mut x_inf) = (0.0, 0.0, 0.0f64);
@@ -328,11 +332,15 @@ impl Multirate {
         let hf = h * inv;
         let mid = substeps / 2;
         let (mut peak, mut c_mid) = (0.0f64, 0.0);
-        let mut p_prev = at(0.0, &hist);
+        let q = noise.unwrap_or(1.0);
+        let mut decay = 1.0;
+        let mut p_prev = at(0.0, decay, &hist);
         let mut j = 0.0f64;
         for step in 1..=substeps {
-            let pm = at((j + 0.5) * inv, &hist);
-            let p1 = at((j + 1.0) * inv, &hist);
+            let dm = decay * q;
+            decay = dm * q;
+            let pm = at((j + 0.5) * inv, dm, &hist);
+            let p1 = at((j + 1.0) * inv, decay, &hist);
             block.rk4(hf, [&p_prev, &pm, &p1], &mut f);
             let u = block.u_ad(&f) - p1.km_x;
             peak = peak.max(u.abs());
