@@ -49,11 +49,14 @@ def test_multirate_hands_a_delayed_model_to_rk4():
     sc = delayed(fuzzy_l1.paper_scenario(1, t_end=0.2, integrator="multirate"), 1e-3)
     res = fuzzy_l1.simulate(sc)
     assert res.integrator == "rk4" and "delayed" in res.integrator_note
-    strict = dataclasses.replace(
-        sc.integrator, fallback=False
-    )  # the scheme itself has no delay line
-    with pytest.raises(fuzzy_l1.FuzzyL1Error, match="rk4"):
-        dataclasses.replace(sc, integrator=strict)
+    # Without the fallback the scheme carries the delay through the lag, and refuses a
+    # delay without one.
+    strict = dataclasses.replace(sc.integrator, fallback=False)
+    own = fuzzy_l1.simulate(dataclasses.replace(sc, integrator=strict))
+    assert own.integrator == "multirate"
+    ident = dataclasses.replace(sc.plant, input_channel=fuzzy_l1.InputChannel(kind="identity"))
+    with pytest.raises(fuzzy_l1.FuzzyL1Error, match="lag input channel"):
+        dataclasses.replace(sc, plant=ident, integrator=strict)
 
 
 def reference_loop_dde(sc, k, tau, t):
