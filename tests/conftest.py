@@ -6,7 +6,8 @@ fuzzy systems, kinds), ``simulation/`` (the closed loop, adaptation, integrators
 ``app/`` (command line, paper reproduction), ``interop/`` (``.fis`` and ``.fll`` files)
 and ``oracles/`` (the core against independent implementations). Test-only helper
 modules (``oracles/_fuzzy_reference.py``, ``oracles/reference_loop.py``,
-``tune/_objectives.py``, ``interop/_interop_systems.py``) and the benchmark peers are
+``tune/_objectives.py``, ``interop/_interop_systems.py``,
+``simulation/_random_plants.py``) and the benchmark peers are
 importable by name through pytest's ``pythonpath`` setting in pyproject.toml.
 """
 

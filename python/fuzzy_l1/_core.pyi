@@ -300,6 +300,8 @@ class SimulateOutput(TypedDict):
     metrics: Metrics
     diverged: bool
     t_diverged: float | None
+    integrator: str
+    integrator_note: str | None
     t: NotRequired[NDArray[np.float64]]
     r: NotRequired[NDArray[np.float64]]
     y: NotRequired[NDArray[np.float64]]

@@ -46,10 +46,9 @@ def paper_scenario(
     ``fuzzy_l1/data/paper_case{case}.toml`` (see :func:`paper_case_path`; ``fuzzy-l1 init``
     copies them out as starting points).
 
-    ``integrator``: ``None`` (the file's: the multirate scheme, macro step 1e-3 s, for
-    cases 1 and 2; RK4 at 2e-6 s for case 3, whose fixed-gain divergence time only the
-    reference integrator reproduces, docs/MODEL.md §6.4), ``"multirate"`` (macro step
-    1e-3 s, 2e-4 s for case 3), ``"rk4"`` (the reference, fixed step ``dt``), or an
+    ``integrator``: ``None`` (the file's: the guarded multirate default of
+    docs/MODEL.md §6.4, macro step 1e-3 s, 2e-4 s for case 3), ``"multirate"`` (the
+    same), ``"rk4"`` (the reference, fixed step ``dt``), or an
     :class:`Integrator`.
 
     Case 1: poles −21 ± 0.743j, ``f = 2x₁² + 2x₂² + x₁ sin x₁² + x₂ cos x₂²``.

@@ -42,9 +42,12 @@ class SimResult:
     ``cost`` is the objective J (or the finite divergence penalty), ``metrics`` a dict of
     ISE, IAE, RMS e, max|e|, max|u| (samples), peak|u| (every step), TV(u), k range and
     event counts.
-    ``integrator`` is the scheme the run used, ``"multirate"`` or ``"rk4"``;
-    ``integrator_note`` says why it is RK4 when the multirate scheme was asked for (its
-    fallback on shapes it is not checked on), else ``None``.
+    ``integrator`` is the scheme the result came from, ``"multirate"`` or ``"rk4"``;
+    ``integrator_note`` (the default path, docs/MODEL.md §6.4) says why it is RK4 when the
+    multirate scheme was asked for (a shape it is not checked on, or a failed step check,
+    with the time and the deviation), at which step RK4 ran where the stiffness needed a
+    finer one, and how a divergence was confirmed on a finer RK4 grid; ``None`` when the
+    run used what was asked for, unchecked or with every check passed.
     """
 
     scenario: Scenario
@@ -136,8 +139,8 @@ def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> S
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
-        integrator=scenario.model.integrator,
-        integrator_note=scenario.model.integrator_note,
+        integrator=str(raw["integrator"]),
+        integrator_note=raw["integrator_note"],
         t=raw["t"],
         r=raw["r"],
         y=raw["y"],

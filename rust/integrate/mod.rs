@@ -7,6 +7,7 @@ pub mod closed_loop;
 pub mod delay;
 pub mod multirate;
 pub mod rk4;
+pub mod stiffness;
 pub mod system;
 
 pub use rk4::Rk4;

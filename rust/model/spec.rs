@@ -90,9 +90,9 @@ pub struct ModelSpec {
 
 impl ModelSpec {
     /// The paper's test case 1, 2 or 3 (docs/MODEL.md §1), 8 s, as the shipped scenario
-    /// files give it: cases 1 and 2 on the multirate integrator (macro step 1e-3 s, RK4
-    /// step `dt` = 1e-5 s for its fallback), case 3 on RK4 at `dt` = 2e-6 s (its fixed-gain
-    /// divergence time is only reproduced by the reference integrator, docs/MODEL.md §6.4).
+    /// files give it: on the guarded multirate default (macro step 1e-3 s and RK4 step
+    /// `dt` = 1e-5 s for its fallback and checks in cases 1 and 2; 2e-4 s and 2e-6 s in
+    /// case 3, docs/MODEL.md §6.4).
     pub fn paper(case: u32) -> Result<Self> {
         let re = match case {
             1 | 2 => -21.0,
@@ -148,11 +148,11 @@ impl ModelSpec {
             reference: Reference::paper(),
             t_end: 8.0,
             dt: if case == 3 { 2e-6 } else { 1e-5 },
-            integrator: if case == 3 {
-                IntegratorSpec::Rk4
-            } else {
-                IntegratorSpec::Multirate(MultirateSettings::default())
-            },
+            // |p|·H ≈ 0.02 for the plant's RK4 macro steps.
+            integrator: IntegratorSpec::Multirate(MultirateSettings {
+                macro_step: if case == 3 { 2e-4 } else { 1e-3 },
+                ..MultirateSettings::default()
+            }),
             sample_dt: 0.01,
             gamma1: 1.0,
             gamma2: 1e-3,

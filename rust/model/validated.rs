@@ -35,6 +35,20 @@ pub struct Timing {
     pub startup_ticks: u64,
 }
 
+impl Timing {
+    /// The same RK4 grid with each tick split into `m` (the sample and gain periods stay
+    /// integer multiples; `m ≥ 1`).
+    pub fn refined(&self, m: u64) -> Timing {
+        Timing {
+            tick: self.tick / m as f64,
+            n_ticks: self.n_ticks * m,
+            ticks_per_sample: self.ticks_per_sample * m,
+            ticks_per_gain: self.ticks_per_gain * m,
+            ..*self
+        }
+    }
+}
+
 /// A validated, designed model: immutable, `Send + Sync`, shared by all threads of a batch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -49,6 +63,12 @@ pub struct Model {
     /// Why the model runs RK4 although the multirate scheme was asked for (`None` when it
     /// runs what was asked for).
     pub integrator_note: Option<String>,
+    /// The RK4 grid at `dt` of the guarded default path: present when the multirate
+    /// scheme was asked for with `fallback` (the default) and `dt` divides the sample and
+    /// gain periods. The run then checks itself, takes RK4 from this grid (refined as the
+    /// stiffness needs) where a check fails or the model's shape is not covered, and
+    /// confirms every divergence on a finer grid (`run::guarded`).
+    pub guard: Option<Timing>,
     pub sample_dt: f64,
     pub gamma1: f64,
     pub gamma2: f64,
@@ -361,6 +381,22 @@ fn fallback_reason(
     coverage::uncovered(&shape).map(|why| format!("multirate not used: {why}; RK4 at dt"))
 }
 
+/// The RK4 grid at `dt` when `spec` asks for the guarded default path (multirate with
+/// `fallback`), else `None`; also `None` when `dt` does not divide the periods (such a
+/// model runs the multirate scheme unguarded, as it was asked for).
+fn guard_grid(spec: &ModelSpec) -> Option<Timing> {
+    match &spec.integrator {
+        IntegratorSpec::Multirate(m) if m.fallback => {
+            let rk4 = ModelSpec {
+                integrator: IntegratorSpec::Rk4,
+                ..spec.clone()
+            };
+            validate_timing(&rk4, f64::INFINITY).ok()
+        }
+        _ => None,
+    }
+}
+
 /// The integrator the runs use, the reason for a fallback, and the time grid of that
 /// integrator (`timing` is the grid of the one asked for).
 fn chosen_integrator(
@@ -473,6 +509,7 @@ impl Model {
             timing,
             integrator,
             integrator_note,
+            guard: guard_grid(spec),
             sample_dt: spec.sample_dt,
             gamma1: spec.gamma1,
             gamma2: spec.gamma2,

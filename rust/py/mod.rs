@@ -36,7 +36,8 @@ use model::PyModel;
 
 /// Simulates `model` with the fixed gain (`system=None`) or a fuzzy system; returns a
 /// dict of numpy arrays (`t, r, y, e, u, u_ad, k, x, x_hat, omega_hat, theta_hat,
-/// sigma_hat`), `cost`, `metrics`, `diverged`, `t_diverged`.
+/// sigma_hat`), `cost`, `metrics`, `diverged`, `t_diverged`, `integrator` (`"rk4"` or
+/// `"multirate"`, the one the result came from) and `integrator_note`.
 #[pyfunction]
 #[pyo3(signature = (model, system=None, record=true))]
 fn simulate<'py>(
@@ -79,6 +80,12 @@ fn simulate<'py>(
     d.set_item("metrics", metrics)?;
     d.set_item("diverged", out.diverged)?;
     d.set_item("t_diverged", out.t_diverged)?;
+    let used = match out.integrator {
+        crate::model::IntegratorSpec::Rk4 => "rk4",
+        crate::model::IntegratorSpec::Multirate(_) => "multirate",
+    };
+    d.set_item("integrator", used)?;
+    d.set_item("integrator_note", out.note)?;
     if let Some(tr) = out.trajectory {
         let n = tr.n;
         let ns = tr.t.len();

@@ -3,8 +3,10 @@
 
 pub mod batch;
 pub mod batch_models;
+pub mod guarded;
 pub mod score;
 pub mod simulate;
+pub mod stepping;
 
 #[cfg(test)]
 mod limits_tests;

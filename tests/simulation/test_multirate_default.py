@@ -51,22 +51,31 @@ def test_paper_cases_default_to_multirate_and_match_fine_rk4(case, fuzzy):
 
 
 def test_case3_multirate_fuzzy_gain_matches_fine_rk4():
-    sc = f.paper_scenario(3, t_end=1.0, integrator="multirate")
+    sc = f.paper_scenario(3, t_end=1.0)
+    assert sc == f.paper_scenario(3, t_end=1.0, integrator="multirate")
     assert sc.integrator.macro_step == 2e-4 and sc.dt == 2e-6
     _check_against_fine_rk4(sc, f.PAPER_REFERENCE_PARAMS)
 
 
-def test_case3_defaults_to_rk4_for_its_divergence_time():
-    """docs/MODEL.md §6.4: the fixed-gain blow-up of case 3 is flagged at 0.118998 s by RK4
-    at the shipped dt = 2e-6 s (LSODA: 0.119003 s). Finer RK4 steps and the multirate
-    scheme scatter over 0.108-0.119 s (the time is ill-conditioned), so the multirate
-    time is 9 % early against this reference and the shipped file selects RK4."""
+def test_case3_defaults_to_multirate_and_confirms_its_divergence():
+    """docs/MODEL.md §6.4: case 3 runs the guarded multirate default. The fixed-gain run
+    fails its step check at the end of start-up and goes to RK4 at dt = 2e-6 s, which
+    diverges at 0.118998 s; the divergence is confirmed at dt = 1e-6 s (0.108891 s, the
+    time reported), inside the spread of the reference integrators [0.105, 0.125] s."""
     sc = f.paper_scenario(3, t_end=0.12)
-    assert sc.integrator.kind == "rk4" and sc.dt == 2e-6
-    ref = f.simulate(sc)
+    assert sc.integrator.kind == "multirate" and sc.integrator.macro_step == 2e-4
+    assert sc.dt == 2e-6
+    got = f.simulate(sc)
+    assert got.diverged and 0.105 <= got.t_diverged <= 0.125
+    assert got.t_diverged == pytest.approx(0.108891, abs=1e-6)
+    assert got.integrator == "rk4"
+    note = got.integrator_note
+    assert note.startswith("the multirate check failed at t = 0.0716")
+    assert "divergence confirmed by RK4 at dt = 1.000e-6 s" in note
+    # The reference integrator, asked for explicitly, is unchanged.
+    ref = f.simulate(_rk4(sc, sc.dt))
     assert ref.diverged and ref.t_diverged == pytest.approx(0.118998, abs=1e-6)
-    fast = f.simulate(dataclasses.replace(sc, integrator=f.Integrator(macro_step=2e-4)))
-    assert fast.diverged and fast.t_diverged == pytest.approx(0.1084, abs=5e-4)
+    assert ref.integrator_note is None
     fine = f.simulate(_rk4(sc, sc.dt / 4))
     assert fine.diverged and fine.t_diverged == pytest.approx(0.109416, abs=1e-5)
 
@@ -196,6 +205,7 @@ def _fallback_cases():
         dataclasses.replace(base, plant=dataclasses.replace(base.plant, input_channel=quick)),
     )
     fast = dataclasses.replace(f.paper_scenario(3, t_end=0.05), integrator=f.Integrator())
+    assert fast.integrator.macro_step == 1e-3
     yield "macro_step", fast
     l1 = dataclasses.replace(base.l1, filter_num=(100.0,), filter_den=(1.0, 100.0, 0.0))
     yield "filter order 2", dataclasses.replace(base, l1=l1)

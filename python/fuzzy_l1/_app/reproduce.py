@@ -287,7 +287,7 @@ def _settings_md(
         f"γ2 = {tune_sc.gamma2:g}",
         "- test runs: "
         + ", ".join(f"case {c}: {t:g} s" for c, t in plan.horizons.items())
-        + " (multirate integrator, macro step 1e-3 s; case 3: RK4, dt = 2e-6 s); "
+        + " (guarded multirate default, macro step 1e-3 s, 2e-4 s for case 3); "
         "r = cos 0.5t; fixed gain k = 20",
         "- tracking windows: t ≥ t_after with t_after = 5 s for horizons ≥ 8 s, half the "
         "horizon for shorter (quick) runs",

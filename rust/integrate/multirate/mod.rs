@@ -24,6 +24,7 @@
 //! The settings (`H`, `ratio`, correctors, start-up) are part of the model:
 //! [`crate::model::MultirateSettings`].
 
+pub mod check;
 mod fast_block;
 #[cfg(test)]
 mod tests;
@@ -31,7 +32,7 @@ mod tests;
 use fast_block::{Compact, FastBlock, Inputs};
 
 use crate::integrate::closed_loop::{by_order, ClosedLoop, State, MAX_STATE};
-use crate::num::dot;
+use crate::integrate::stiffness::{AmRate, Stiffness};
 
 /// Most controller sub-steps in one macro step; a run needing more is far outside any
 /// sensible regime and is left to the divergence check.
@@ -40,10 +41,8 @@ const MAX_SUBSTEPS: u64 = 1 << 16;
 /// Sub-step budget and coupling constants precomputed from the model.
 #[derive(Debug, Clone)]
 pub struct Multirate {
-    /// `Γ · bᵀPb`.
-    gamma_bpb: f64,
-    /// A bound on the other fast rates (spectral radius of `Am`, filter and lag poles).
-    base_rate: f64,
+    /// The estimate `ω_f` of the fast mode's rate (docs/MODEL.md §6.3).
+    stiffness: Stiffness,
     /// Coupling values at `−H, −H/2, 0` of the previous macro step of length `prev_h`.
     history: Option<(f64, [f64; 3])>,
     k: [State; 4],
@@ -73,21 +72,8 @@ pub struct MacroOutcome {
 impl Multirate {
     /// Prepares the integrator for `cl`'s model.
     pub fn new(cl: &ClosedLoop<'_>) -> Self {
-        let m = cl.model;
-        let n = m.plant.n;
-        let bpb = dot(&m.plant.b[..n], &m.l1.pb[..n]);
-        let mut am_norm = 0.0f64;
-        for i in 0..n {
-            let row: f64 = m.l1.am[i][..n].iter().map(|v| v.abs()).sum();
-            am_norm = am_norm.max(row);
-        }
-        let lag = match m.plant.channel {
-            crate::model::plant::InputChannel::Lag { omega_a } => omega_a,
-            _ => 0.0,
-        };
         Multirate {
-            gamma_bpb: m.l1.gamma * bpb.abs(),
-            base_rate: am_norm + lag,
+            stiffness: Stiffness::new(cl, AmRate::RowSum),
             history: None,
             k: [[0.0; MAX_STATE]; 4],
             tmp: [0.0; MAX_STATE],
@@ -100,16 +86,6 @@ impl Multirate {
     /// Forgets the coupling history (after a jump in the inputs).
     pub fn reset(&mut self) {
         self.history = None;
-    }
-
-    /// The fast rate estimate `ω_f` (rad/s) at state `s`.
-    fn fast_rate(&self, cl: &ClosedLoop<'_>, s: &State) -> f64 {
-        let n = cl.layout.n;
-        let u_ad = cl.u_ad(s);
-        let x_inf = s[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        // The filter pole k·ω̂ grows with the gain; count it too.
-        let filter = cl.k * cl.model.l1.omega_set.upper();
-        (self.gamma_bpb * (u_ad * u_ad + x_inf * x_inf + 1.0)).sqrt() + self.base_rate + filter
     }
 
     /// Advances the whole loop state `s` from `t` by `step.h`.
@@ -142,7 +118,7 @@ impl Multirate {
         };
 
         let fast_start: State = *s;
-        let wanted = h * self.fast_rate(cl, s) / step.ratio;
+        let wanted = h * self.stiffness.rate(cl, s) / step.ratio;
         // Rounded up without a call to `ceil` (not an instruction on baseline x86-64). A
         // non-finite rate (a diverging state) gets the minimum; the divergence check after
         // the step ends the run.
