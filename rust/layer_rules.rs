@@ -496,7 +496,7 @@ fn the_crate_obeys_its_layers() {
             "integrate/multirate/mod.rs",
             "integrate/multirate/fast_block.rs",
         ),
-        ("run/simulate.rs", "run/score.rs"),
+        ("run/stepping.rs", "run/score.rs"),
     ] {
         assert!(
             g[from].iter().any(|(t, _, _)| t == to),

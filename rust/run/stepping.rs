@@ -22,6 +22,9 @@ pub const STATE_LIMIT: f64 = 1e6;
 /// A run stops as diverged when `|u|` exceeds this.
 pub const CONTROL_LIMIT: f64 = 1e12;
 
+/// `h·ω` up to which RK4 is stable on the imaginary axis.
+const RK4_STABLE: f64 = 2.8;
+
 /// Factor below [`STATE_LIMIT`] up to which the stiffness watch reads the state.
 const WATCH_MARGIN: f64 = 1e3;
 
@@ -247,7 +250,10 @@ pub(crate) fn run(
         }
         if let (Watch::Stiffness(limit), Some(stiff)) = (plan.watch, &stiffness) {
             let rate = stiff.rate(&cl, &s);
-            if tick * rate > limit && rate.is_finite() && watched_state(&s[..n]) {
+            let ratio = tick * rate;
+            // Past RK4's stability limit within one step is the blow-up itself, not a
+            // stiffness the step missed: a rising stiffness is caught just above `limit`.
+            if ratio > limit && ratio <= RK4_STABLE && watched_state(&s[..n]) {
                 return Ok(Ended::Stiff { t, rate });
             }
         }

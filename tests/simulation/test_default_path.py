@@ -14,9 +14,9 @@ import re
 
 import numpy as np
 import pytest
+from _random_plants import SEED, random_plant_scenario
 
 import fuzzy_l1 as f
-from _random_plants import SEED, random_plant_scenario
 
 
 def _rk4(sc: f.Scenario, dt: float) -> f.Scenario:

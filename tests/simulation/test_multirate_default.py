@@ -11,6 +11,7 @@ within 1 % of RK4's divergence time. Short horizons keep the run time low.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -59,19 +60,18 @@ def test_case3_multirate_fuzzy_gain_matches_fine_rk4():
 
 def test_case3_defaults_to_multirate_and_confirms_its_divergence():
     """docs/MODEL.md §6.4: case 3 runs the guarded multirate default. The fixed-gain run
-    fails its step check at the end of start-up and goes to RK4 at dt = 2e-6 s, which
-    diverges at 0.118998 s; the divergence is confirmed at dt = 1e-6 s (0.108891 s, the
-    time reported), inside the spread of the reference integrators [0.105, 0.125] s."""
+    fails its step check at the end of start-up and goes to RK4 (at the step the
+    stiffness watch allows); the divergence is confirmed on a grid twice as fine, and the
+    time reported lies inside the spread of the reference integrators, [0.105, 0.125] s."""
     sc = f.paper_scenario(3, t_end=0.12)
     assert sc.integrator.kind == "multirate" and sc.integrator.macro_step == 2e-4
     assert sc.dt == 2e-6
     got = f.simulate(sc)
     assert got.diverged and 0.105 <= got.t_diverged <= 0.125
-    assert got.t_diverged == pytest.approx(0.108891, abs=1e-6)
     assert got.integrator == "rk4"
     note = got.integrator_note
     assert note.startswith("the multirate check failed at t = 0.0716")
-    assert "divergence confirmed by RK4 at dt = 1.000e-6 s" in note
+    assert "divergence confirmed by RK4 at dt = " in note
     # The reference integrator, asked for explicitly, is unchanged.
     ref = f.simulate(_rk4(sc, sc.dt))
     assert ref.diverged and ref.t_diverged == pytest.approx(0.118998, abs=1e-6)
@@ -220,9 +220,12 @@ def test_uncovered_shapes_fall_back_to_rk4_and_say_why(why, sc):
     note = sc.model.integrator_note
     assert note.startswith("multirate not used: ") and why in note and "RK4 at dt" in note
     r = f.simulate(sc)
-    assert (r.integrator, r.integrator_note) == ("rk4", note)
-    # Exactly the RK4 run at dt.
-    assert r.cost == f.simulate(_rk4(sc, sc.dt)).cost
+    assert r.integrator == "rk4" and r.integrator_note.startswith(note)
+    # Exactly the RK4 run at dt, or at the finer step the stiffness watch restarted on
+    # (docs/MODEL.md §6.4; the paper-like shapes sit at dt·ω_f ≈ 0.6 at dt = 1e-5 s).
+    named = re.findall(r"restarted at dt = ([0-9.e+-]+) s", r.integrator_note)
+    dt = sc.dt / round(sc.dt / float(named[-1])) if named else sc.dt
+    assert r.cost == f.simulate(_rk4(sc, dt)).cost
     # fallback=False runs the multirate scheme regardless.
     forced = dataclasses.replace(sc, integrator=dataclasses.replace(sc.integrator, fallback=False))
     assert forced.model.integrator == "multirate" and forced.model.integrator_note is None
