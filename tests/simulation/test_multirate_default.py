@@ -221,10 +221,11 @@ def test_uncovered_shapes_fall_back_to_rk4_and_say_why(why, sc):
     assert note.startswith("multirate not used: ") and why in note and "RK4 at dt" in note
     r = f.simulate(sc)
     assert r.integrator == "rk4" and r.integrator_note.startswith(note)
-    # Exactly the RK4 run at dt, or at the finer step the stiffness watch restarted on
-    # (docs/MODEL.md §6.4; the paper-like shapes sit at dt·ω_f ≈ 0.6 at dt = 1e-5 s).
-    named = re.findall(r"restarted at dt = ([0-9.e+-]+) s", r.integrator_note)
-    dt = sc.dt / round(sc.dt / float(named[-1])) if named else sc.dt
+    # Exactly the RK4 run at dt, or at the finest step the note names: the one the
+    # stiffness watch restarted on (the paper-like shapes sit at dt·ω_f ≈ 0.6 at
+    # dt = 1e-5 s) or the one that confirmed a divergence (docs/MODEL.md §6.4).
+    named = [float(v) for v in re.findall(r"dt = ([0-9.e+-]+) s", r.integrator_note)]
+    dt = sc.dt / round(sc.dt / min([sc.dt, *named]))
     assert r.cost == f.simulate(_rk4(sc, dt)).cost
     # fallback=False runs the multirate scheme regardless.
     forced = dataclasses.replace(sc, integrator=dataclasses.replace(sc.integrator, fallback=False))
