@@ -72,7 +72,7 @@ pub fn simulate_guarded(
             ..Plan::of(model)
         };
         match run(model, &plan, gain, record, cancel)? {
-            Ended::Done(out) if !out.diverged => return Ok(with_notes(out, notes)),
+            Ended::Done(out) if !out.diverged => return Ok(with_notes(*out, notes)),
             Ended::Done(out) => {
                 notes.push(format!(
                     "the multirate run diverged at t = {} s",
@@ -140,7 +140,7 @@ fn rk4_fixed(
         watch: Watch::None,
     };
     match run(model, &plan, gain, record, cancel)? {
-        Ended::Done(out) => Ok(out),
+        Ended::Done(out) => Ok(*out),
         Ended::Stiff { .. } | Ended::CheckFailed { .. } => unreachable!("unwatched run"),
     }
 }
@@ -169,7 +169,7 @@ fn rk4_watched(
             watch,
         };
         match run(model, &plan, gain, record, cancel)? {
-            Ended::Done(out) => return Ok((out, m)),
+            Ended::Done(out) => return Ok((*out, m)),
             Ended::Stiff { t, rate } => {
                 let wanted = (timing.tick * rate / STIFF_TARGET).ceil();
                 let factor = (wanted as u64).clamp(2, MAX_REFINE);

@@ -25,7 +25,7 @@ pub fn simulate(
         return super::guarded::simulate_guarded(model, gain, record, cancel);
     }
     match run(model, &Plan::of(model), gain, record, cancel)? {
-        Ended::Done(out) => Ok(out),
+        Ended::Done(out) => Ok(*out),
         // An unwatched run only ends done.
         Ended::Stiff { .. } | Ended::CheckFailed { .. } => unreachable!("unwatched run"),
     }

@@ -139,7 +139,7 @@ pub(crate) enum Watch {
 #[derive(Debug, Clone)]
 pub(crate) enum Ended {
     /// Over the horizon, or diverged.
-    Done(SimOutcome),
+    Done(Box<SimOutcome>),
     /// The RK4 step is too coarse for the fast mode at `t` (rate `ω_f` in rad/s).
     Stiff { t: f64, rate: f64 },
     /// The multirate macro step at `t` failed its check.
@@ -322,14 +322,14 @@ pub(crate) fn run(
     }
 
     let penalty = t_div.map(|td| divergence_penalty(td, timing.t_end));
-    Ok(Ended::Done(SimOutcome {
+    Ok(Ended::Done(Box::new(SimOutcome {
         metrics: scorer.finish(penalty, c.clamps, c.no_rule, c.updates, c.steps, c.substeps),
         diverged: t_div.is_some(),
         t_diverged: t_div,
         trajectory: traj,
         integrator: plan.integrator,
         note: model.integrator_note.clone(),
-    }))
+    })))
 }
 
 /// Whether the stiffness watch reads the state `x`: not once it is within
