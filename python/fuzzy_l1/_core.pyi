@@ -337,6 +337,8 @@ class SimulateOutput(TypedDict):
     diverged: bool
     t_diverged: float | None
     above_penalty: bool
+    integrator: str
+    integrator_note: str | None
     t: NotRequired[NDArray[np.float64]]
     r: NotRequired[NDArray[np.float64]]
     y: NotRequired[NDArray[np.float64]]

@@ -11,6 +11,7 @@ within 1 % of RK4's divergence time. Short horizons keep the run time low.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -51,22 +52,30 @@ def test_paper_cases_default_to_multirate_and_match_fine_rk4(case, fuzzy):
 
 
 def test_case3_multirate_fuzzy_gain_matches_fine_rk4():
-    sc = f.paper_scenario(3, t_end=1.0, integrator="multirate")
+    sc = f.paper_scenario(3, t_end=1.0)
+    assert sc == f.paper_scenario(3, t_end=1.0, integrator="multirate")
     assert sc.integrator.macro_step == 2e-4 and sc.dt == 2e-6
     _check_against_fine_rk4(sc, f.PAPER_REFERENCE_PARAMS)
 
 
-def test_case3_defaults_to_rk4_for_its_divergence_time():
-    """docs/MODEL.md §6.4: the fixed-gain blow-up of case 3 is flagged at 0.118998 s by RK4
-    at the shipped dt = 2e-6 s (LSODA: 0.119003 s). Finer RK4 steps and the multirate
-    scheme scatter over 0.108-0.119 s (the time is ill-conditioned), so the multirate
-    time is 9 % early against this reference and the shipped file selects RK4."""
+def test_case3_defaults_to_multirate_and_confirms_its_divergence():
+    """docs/MODEL.md §6.4: case 3 runs the guarded multirate default. The fixed-gain run
+    fails its step check at the end of start-up and goes to RK4 (at the step the
+    stiffness watch allows); the divergence is confirmed on a grid twice as fine, and the
+    time reported lies inside the spread of the reference integrators, [0.105, 0.125] s."""
     sc = f.paper_scenario(3, t_end=0.12)
-    assert sc.integrator.kind == "rk4" and sc.dt == 2e-6
-    ref = f.simulate(sc)
+    assert sc.integrator.kind == "multirate" and sc.integrator.macro_step == 2e-4
+    assert sc.dt == 2e-6
+    got = f.simulate(sc)
+    assert got.diverged and 0.105 <= got.t_diverged <= 0.125
+    assert got.integrator == "rk4"
+    note = got.integrator_note
+    assert note.startswith("the multirate check failed at t = 0.0716")
+    assert "divergence confirmed by RK4 at dt = " in note
+    # The reference integrator, asked for explicitly, is unchanged.
+    ref = f.simulate(_rk4(sc, sc.dt))
     assert ref.diverged and ref.t_diverged == pytest.approx(0.118998, abs=1e-6)
-    fast = f.simulate(dataclasses.replace(sc, integrator=f.Integrator(macro_step=2e-4)))
-    assert fast.diverged and fast.t_diverged == pytest.approx(0.1084, abs=5e-4)
+    assert ref.integrator_note is None
     fine = f.simulate(_rk4(sc, sc.dt / 4))
     assert fine.diverged and fine.t_diverged == pytest.approx(0.109416, abs=1e-5)
 
@@ -196,6 +205,7 @@ def _fallback_cases():
         dataclasses.replace(base, plant=dataclasses.replace(base.plant, input_channel=quick)),
     )
     fast = dataclasses.replace(f.paper_scenario(3, t_end=0.05), integrator=f.Integrator())
+    assert fast.integrator.macro_step == 1e-3
     yield "macro_step", fast
     l1 = dataclasses.replace(base.l1, filter_num=(100.0,), filter_den=(1.0, 100.0, 0.0))
     yield "filter order 2", dataclasses.replace(base, l1=l1)
@@ -210,9 +220,13 @@ def test_uncovered_shapes_fall_back_to_rk4_and_say_why(why, sc):
     note = sc.model.integrator_note
     assert note.startswith("multirate not used: ") and why in note and "RK4 at dt" in note
     r = f.simulate(sc)
-    assert (r.integrator, r.integrator_note) == ("rk4", note)
-    # Exactly the RK4 run at dt.
-    assert r.cost == f.simulate(_rk4(sc, sc.dt)).cost
+    assert r.integrator == "rk4" and r.integrator_note.startswith(note)
+    # Exactly the RK4 run at dt, or at the finest step the note names: the one the
+    # stiffness watch restarted on (the paper-like shapes sit at dt·ω_f ≈ 0.6 at
+    # dt = 1e-5 s) or the one that confirmed a divergence (docs/MODEL.md §6.4).
+    named = [float(v) for v in re.findall(r"dt = ([0-9.e+-]+) s", r.integrator_note)]
+    dt = sc.dt / round(sc.dt / min([sc.dt, *named]))
+    assert r.cost == f.simulate(_rk4(sc, dt)).cost
     # fallback=False runs the multirate scheme regardless.
     forced = dataclasses.replace(sc, integrator=dataclasses.replace(sc.integrator, fallback=False))
     assert forced.model.integrator == "multirate" and forced.model.integrator_note is None
