@@ -1,0 +1,1 @@
+"""The deployed controller: exports of the discrete-time controller as C and Rust."""
