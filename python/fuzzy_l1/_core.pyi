@@ -24,6 +24,7 @@ __all__ = [
     "expr_eval",
     "expr_rate",
     "reference_eval",
+    "deploy_sources",
     "paper_output_mfs",
     "PAPER_BOUNDS",
     "PAPER_REFERENCE_PARAMS",
@@ -376,6 +377,10 @@ def reference_eval(
     spec: ReferenceSpec, t: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(r(t), ṙ(t))`` of the reference ``spec`` (layout of ``Reference.to_core()``)."""
+
+def deploy_sources() -> list[tuple[str, str]]:
+    """``(path, text)`` of every file of the controller crate ``fuzzy-l1-deploy`` as
+    compiled into this extension (``Cargo.toml``, ``src/*.rs``), for the Rust export."""
 
 # ------------------------------------------------------------------- design analysis
 @type_check_only

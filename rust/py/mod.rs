@@ -7,6 +7,7 @@
 
 mod analysis;
 mod convert;
+mod deploy_sources;
 mod errors;
 mod expr;
 mod fuzzy;
@@ -197,6 +198,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     paper::register(m)?;
     robust::register(m)?;
     kinds::register(m)?;
+    deploy_sources::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -23,7 +23,7 @@ from pathlib import Path, PurePosixPath
 from .._files import atomic_write, check_output_dir
 from ..errors import OutputError
 
-__all__ = ["MANIFEST", "write_export"]
+__all__ = ["MANIFEST", "check_export", "write_export"]
 
 #: The manifest's file name, written last into the export folder.
 MANIFEST = "fuzzy_l1_export.json"
@@ -99,6 +99,15 @@ def _safe_relative(rel: str) -> PurePosixPath:
     if p.is_absolute() or ".." in p.parts or rel in ("", MANIFEST):
         raise ValueError(f"export file name {rel!r} is not a plain relative path")
     return p
+
+
+def check_export(root: str | os.PathLike[str], field: str) -> Path:
+    """Check, before any work, that an export may be written into the folder ``root``
+    (see the module docstring); the typed error names ``field``. Returns the folder."""
+    out = check_output_dir(root, lambda m: _error(field, m))
+    if out.is_dir():
+        _check_ours(out, field)
+    return out
 
 
 def write_export(root: str | os.PathLike[str], files: Mapping[str, bytes], field: str) -> Path:
