@@ -60,12 +60,12 @@ def _compile(cmd: list[str]) -> None:
     assert proc.stderr == "", f"compiler said something:\n{proc.stderr}"
 
 
-def build_host(out: Path, sources: list[Path], include: Path | None = None) -> Path:
-    """Compile ``sources`` with the host ``cc`` under :data:`STRICT`; the executable."""
+def build_host(out: Path, sources: list[Path], extra: list[str] | None = None) -> Path:
+    """Compile ``sources`` with the host ``cc`` under :data:`STRICT` (plus ``extra``
+    flags); the executable."""
     cc = need("cc")
     exe = out / "host.exe"
-    inc = [f"-I{include}"] if include else []
-    _compile([cc, *STRICT, *inc, *map(str, sources), "-o", str(exe)])
+    _compile([cc, *STRICT, *(extra or []), *map(str, sources), "-o", str(exe)])
     return exe
 
 
