@@ -36,21 +36,59 @@ impl<F: Real, const N: usize> Telemetry<F, N> {
     }
 }
 
-/// The controller of one [`Design`]; `N` is the plant order.
+/// The controller of one [`Design`]; `N` is the plant order. The design is borrowed
+/// (it may live in flash); the state is the [`State`] inside.
 #[derive(Debug, Clone)]
 pub struct Controller<'d, F, const N: usize> {
     design: &'d Design<F, N>,
-    filter: FilterStep<F>,
-    until_gain: u32,
-    t: Telemetry<F, N>,
+    state: State<F, N>,
 }
 
 impl<'d, F: Real, const N: usize> Controller<'d, F, N> {
     /// A controller at rest (`x̂ = 0`, `ξ = 0`, `k = k_fixed`).
     pub fn new(design: &'d Design<F, N>) -> Self {
-        let k = design.schedule.k_fixed;
         Controller {
             design,
+            state: State::new(design),
+        }
+    }
+
+    /// Back to the state of [`Controller::new`].
+    pub fn reset(&mut self) {
+        self.state = State::new(self.design);
+    }
+
+    /// The design this controller runs.
+    pub fn design(&self) -> &'d Design<F, N> {
+        self.design
+    }
+
+    /// The state after the last step.
+    pub fn telemetry(&self) -> &Telemetry<F, N> {
+        &self.state.t
+    }
+
+    /// One sample: see [`State::step`].
+    #[inline]
+    pub fn step(&mut self, x: &[F; N], r: F, r_dot: F) -> F {
+        self.state.step(self.design, x, r, r_dot)
+    }
+}
+
+/// The controller's state apart from its design, for owners that keep the two side by
+/// side (the simulator, bindings).
+#[derive(Debug, Clone, PartialEq)]
+pub struct State<F, const N: usize> {
+    filter: FilterStep<F>,
+    until_gain: u32,
+    t: Telemetry<F, N>,
+}
+
+impl<F: Real, const N: usize> State<F, N> {
+    /// At rest for `design`: `x̂ = 0`, `ξ = 0`, `k = k_fixed`, a gain update due.
+    pub fn new(design: &Design<F, N>) -> Self {
+        let k = design.schedule.k_fixed;
+        State {
             filter: design.filter.step_at(k, design.ts),
             until_gain: 0,
             t: Telemetry {
@@ -65,19 +103,14 @@ impl<'d, F: Real, const N: usize> Controller<'d, F, N> {
         }
     }
 
-    /// Back to the state of [`Controller::new`].
-    pub fn reset(&mut self) {
-        *self = Controller::new(self.design);
-    }
-
-    /// The design this controller runs.
-    pub fn design(&self) -> &'d Design<F, N> {
-        self.design
-    }
-
     /// The state after the last step.
     pub fn telemetry(&self) -> &Telemetry<F, N> {
         &self.t
+    }
+
+    /// The filter's discrete update at the gain in force.
+    pub fn filter_step(&self) -> &FilterStep<F> {
+        &self.filter
     }
 
     /// One sample: from the measured state `x`, the reference `r` and its rate `r_dot`,
@@ -93,8 +126,7 @@ impl<'d, F: Real, const N: usize> Controller<'d, F, N> {
     /// 4. `u = u_ad − km·x`.
     /// 5. `v = [u_ad + σ₀; σ₁ …]`; `x̂ ← E x̂ + H v` (each row `Σ_j E_ij x̂_j` then
     ///    `+ Σ_j H_ij v_j`).
-    pub fn step(&mut self, x: &[F; N], r: F, r_dot: F) -> F {
-        let d = self.design;
+    pub fn step(&mut self, d: &Design<F, N>, x: &[F; N], r: F, r_dot: F) -> F {
         let mut xt = [F::ZERO; N];
         for i in 0..N {
             xt[i] = self.t.x_hat[i] - x[i];
@@ -103,7 +135,7 @@ impl<'d, F: Real, const N: usize> Controller<'d, F, N> {
         self.t.sigma = sigma;
         if self.until_gain == 0 {
             self.until_gain = d.gain_every;
-            self.update_gain(x, r, r_dot);
+            self.update_gain(d, x, r, r_dot);
         }
         self.until_gain -= 1;
 
@@ -135,8 +167,7 @@ impl<'d, F: Real, const N: usize> Controller<'d, F, N> {
         u
     }
 
-    fn update_gain(&mut self, x: &[F; N], r: F, r_dot: F) {
-        let d = self.design;
+    fn update_gain(&mut self, d: &Design<F, N>, x: &[F; N], r: F, r_dot: F) {
         let e = r - dot(&d.c, x);
         let (u_ad, sigma) = (self.t.u_ad, self.t.sigma);
         let dec = d.schedule.gain(e, || {

@@ -198,3 +198,59 @@ impl<F: Real> Schedule<F> {
         }
     }
 }
+
+impl<F: Real> Pwl<F> {
+    /// The same function in another float type (each parameter rounded once).
+    pub fn cast<G: Real>(&self) -> Pwl<G> {
+        let c = |v: F| G::from_f64(v.to_f64());
+        match *self {
+            Pwl::Triangle { l, c: m, h } => Pwl::Triangle {
+                l: c(l),
+                c: c(m),
+                h: c(h),
+            },
+            Pwl::Trapezoid { a, b, c: p, d } => Pwl::Trapezoid {
+                a: c(a),
+                b: c(b),
+                c: c(p),
+                d: c(d),
+            },
+        }
+    }
+}
+
+impl<F: Real> FlcTables<F> {
+    /// The same system in another float type (each constant rounded once).
+    pub fn cast<G: Real>(&self) -> FlcTables<G> {
+        let c = |v: F| G::from_f64(v.to_f64());
+        FlcTables {
+            in_universe: self.in_universe.map(|u| u.map(c)),
+            in_terms: self.in_terms.map(|t| t.map(|p| p.cast())),
+            n_in_terms: self.n_in_terms,
+            out_universe: self.out_universe.map(c),
+            out_terms: self.out_terms.map(|p| p.cast()),
+            n_out_terms: self.n_out_terms,
+            antecedents: self.antecedents,
+            consequents: self.consequents,
+            weights: self.weights.map(c),
+            n_rules: self.n_rules,
+            and: self.and,
+            clip: self.clip,
+            combine: self.combine,
+        }
+    }
+}
+
+impl<F: Real> Schedule<F> {
+    /// The same schedule in another float type.
+    pub fn cast<G: Real>(&self) -> Schedule<G> {
+        let c = |v: F| G::from_f64(v.to_f64());
+        Schedule {
+            k_fixed: c(self.k_fixed),
+            kp: c(self.kp),
+            kd: c(self.kd),
+            ke: c(self.ke),
+            flc: self.flc.as_ref().map(|f| f.cast()),
+        }
+    }
+}

@@ -32,7 +32,7 @@ pub mod real;
 #[cfg(test)]
 mod tests;
 
-pub use controller::{Controller, Telemetry};
+pub use controller::{Controller, State, Telemetry};
 pub use design::Design;
 pub use filter::{FilterDesign, FilterStep, MAX_FILTER};
 pub use flc::{AndOp, Decision, FlcTables, Schedule, MAX_RULES, MAX_TERMS, NO_TERM};

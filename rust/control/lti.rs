@@ -97,6 +97,16 @@ impl Siso {
         (self.order == 1 && self.feedthrough == 0.0).then_some((self.num[0], self.den[0]))
     }
 
+    /// The realisation's denominator `a₀ … a_{m−1}` and output row `c₀ … c_{m−1}` (lowest
+    /// power first) and the feedthrough `d`.
+    pub fn coefficients(&self) -> (&[f64], &[f64], f64) {
+        (
+            &self.den[..self.order],
+            &self.num[..self.order],
+            self.feedthrough,
+        )
+    }
+
     /// Number of states.
     pub fn order(&self) -> usize {
         self.order

@@ -7,13 +7,21 @@
 //! the points where a term crosses its clip level; inside each such interval each implied
 //! set is one straight line. Max aggregation then takes the upper envelope of those lines
 //! (cut again where lines cross); bounded sum adds them and cuts where the sum crosses 1.
-//! Each final piece is integrated exactly. When an active term is Gaussian the set is
+//! Each final piece is integrated exactly. The piece walk and the centroid are the
+//! deployed controller's own code (`fuzzy_l1_deploy::pwl`), run here for `f64`. When an active term is Gaussian the set is
 //! sampled on `resolution` evenly spaced points over the universe instead (see
 //! [`Defuzzifier`]).
+
+use fuzzy_l1_deploy::pwl::{
+    exact_centroid, finish, for_each_piece, ratio, Clip, Combine, Piece, PieceSet,
+};
 
 use super::mf::MembershipFn;
 use super::operators::{Aggregation, Defuzzifier, Implication};
 use super::quadrature::area_and_moment;
+
+#[cfg(test)]
+pub(super) use fuzzy_l1_deploy::pwl::insertion_sort;
 
 /// The aggregated output set of one evaluation: each output term implied at its level,
 /// combined pointwise, restricted to the universe.
@@ -66,8 +74,8 @@ impl Scratch {
         Scratch {
             active: Vec::with_capacity(n_terms),
             // Per term: up to 4 breakpoints and 2 clip-level crossings; plus lo and hi.
-            bps: Vec::with_capacity(6 * n_terms + 2),
-            lines: Vec::with_capacity(n_terms),
+            bps: vec![0.0; fuzzy_l1_deploy::pwl::breakpoint_capacity(n_terms)],
+            lines: vec![(0.0, 0.0); n_terms],
         }
     }
 
@@ -79,16 +87,6 @@ impl Scratch {
             self.lines.capacity(),
         ]
     }
-}
-
-/// One linear piece of the aggregated set: `v0` at `x0` to `v1` at `x1` (limits from the
-/// inside, so vertical edges are respected).
-#[derive(Debug, Clone, Copy)]
-struct Piece {
-    x0: f64,
-    x1: f64,
-    v0: f64,
-    v1: f64,
 }
 
 /// Defuzzifies `set` with `Centroid`, `Bisector` or `MeanOfMaximum`; `None` when the set
@@ -115,15 +113,8 @@ pub(crate) fn defuzzify(
     let y = match method {
         Defuzzifier::Centroid | Defuzzifier::WeightedAverage => {
             if exact {
-                let mut area = 0.0;
-                let mut moment = 0.0;
-                for_each_exact_piece(set, scratch, |p| {
-                    let w = p.x1 - p.x0;
-                    let vm = 0.5 * (p.v0 + p.v1);
-                    area += w * vm;
-                    moment += w * vm * 0.5 * (p.x0 + p.x1) + (p.v1 - p.v0) * w * w / 12.0;
-                });
-                ratio(moment, area)?
+                let Scratch { active, bps, lines } = scratch;
+                exact_centroid(&piece_set(set, active), bps, lines)?
             } else {
                 simpson_centroid(set, resolution)?
             }
@@ -176,31 +167,15 @@ pub(crate) fn weighted_average(
     finish(ratio(num, den)?, universe)
 }
 
-#[inline]
-fn ratio(num: f64, den: f64) -> Option<f64> {
-    if den > 0.0 && den.is_finite() {
-        Some(num / den)
-    } else {
-        None
-    }
-}
-
-/// Rounding may push a result a hair outside the universe; a non-finite one means
-/// "no answer".
-#[inline]
-fn finish(y: f64, universe: [f64; 2]) -> Option<f64> {
-    y.is_finite().then(|| y.clamp(universe[0], universe[1]))
-}
-
-fn area_of(walk: impl FnOnce(&mut dyn FnMut(Piece))) -> f64 {
+fn area_of(walk: impl FnOnce(&mut dyn FnMut(Piece<f64>))) -> f64 {
     let mut area = 0.0;
-    walk(&mut |p: Piece| area += 0.5 * (p.x1 - p.x0) * (p.v0 + p.v1));
+    walk(&mut |p: Piece<f64>| area += 0.5 * (p.x1 - p.x0) * (p.v0 + p.v1));
     area
 }
 
 /// The first point where the running area reaches `total / 2`, solving the quadratic in
 /// the piece where that happens. `walk` must replay the pieces `area_of` saw, in order.
-fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece))) -> Option<f64> {
+fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece<f64>))) -> Option<f64> {
     if !(total > 0.0 && total.is_finite()) {
         return None;
     }
@@ -208,7 +183,7 @@ fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece))) -> Option<f64> {
     let mut cum = 0.0;
     let mut found: Option<f64> = None;
     let mut last = f64::NAN;
-    walk(&mut |p: Piece| {
+    walk(&mut |p: Piece<f64>| {
         if found.is_some() {
             return;
         }
@@ -241,16 +216,16 @@ fn bisect(total: f64, walk: impl FnOnce(&mut dyn FnMut(Piece))) -> Option<f64> {
 /// set with a flat top (a bell with a large slope) would otherwise have a wide "maximum".
 const EXACT_TOL: f64 = 1e-9;
 
-fn mean_of_maximum(tol: f64, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Option<f64> {
+fn mean_of_maximum(tol: f64, mut walk: impl FnMut(&mut dyn FnMut(Piece<f64>))) -> Option<f64> {
     let mut height = 0.0f64;
-    walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
+    walk(&mut |p: Piece<f64>| height = height.max(p.v0).max(p.v1));
     if height <= 0.0 {
         return None;
     }
     let top = height - tol * height;
     let (mut len, mut moment) = (0.0, 0.0);
     let (mut pts_sum, mut pts_n, mut last_pt) = (0.0, 0usize, f64::NAN);
-    walk(&mut |p: Piece| {
+    walk(&mut |p: Piece<f64>| {
         if p.v0 >= top && p.v1 >= top {
             let w = p.x1 - p.x0;
             len += w;
@@ -278,16 +253,16 @@ fn mean_of_maximum(tol: f64, mut walk: impl FnMut(&mut dyn FnMut(Piece))) -> Opt
 fn extreme_of_maximum(
     largest: bool,
     tol: f64,
-    mut walk: impl FnMut(&mut dyn FnMut(Piece)),
+    mut walk: impl FnMut(&mut dyn FnMut(Piece<f64>)),
 ) -> Option<f64> {
     let mut height = 0.0f64;
-    walk(&mut |p: Piece| height = height.max(p.v0).max(p.v1));
+    walk(&mut |p: Piece<f64>| height = height.max(p.v0).max(p.v1));
     if height <= 0.0 {
         return None;
     }
     let top = height - tol * height;
     let mut found: Option<f64> = None;
-    walk(&mut |p: Piece| {
+    walk(&mut |p: Piece<f64>| {
         for (x, v) in [(p.x0, p.v0), (p.x1, p.v1)] {
             if v >= top && (largest || found.is_none()) {
                 found = Some(x);
@@ -297,140 +272,35 @@ fn extreme_of_maximum(
     found
 }
 
+/// The aggregated set as the deployed crate's piece set over the active terms.
+fn piece_set<'a>(set: &AggregatedSet<'a>, active: &'a [usize]) -> PieceSet<'a, f64, MembershipFn> {
+    PieceSet {
+        terms: set.terms,
+        levels: set.levels,
+        active,
+        universe: set.universe,
+        clip: match set.implication {
+            Implication::Min => Clip::Min,
+            Implication::Product => Clip::Product,
+        },
+        // ProbOr is not piecewise linear and never takes the exact path.
+        combine: match set.aggregation {
+            Aggregation::Max => Combine::Max,
+            Aggregation::BoundedSum => Combine::BoundedSum,
+            Aggregation::Sum | Aggregation::ProbOr => Combine::Sum,
+        },
+    }
+}
+
 /// Calls `f` with the linear pieces of the aggregated set, left to right. Gaps where the
 /// set is zero produce no pieces. Needs `scratch.active` filled with the active terms.
-fn for_each_exact_piece(set: &AggregatedSet, scratch: &mut Scratch, mut f: impl FnMut(Piece)) {
-    let [lo, hi] = set.universe;
+fn for_each_exact_piece(set: &AggregatedSet, scratch: &mut Scratch, f: impl FnMut(Piece<f64>)) {
     let Scratch { active, bps, lines } = scratch;
-    bps.clear();
-    bps.push(lo);
-    bps.push(hi);
-    let mut push_inside = |x: f64| {
-        if x > lo && x < hi {
-            bps.push(x);
-        }
-    };
-    for &k in active.iter() {
-        let mf = &set.terms[k];
-        if let Some((pts, n)) = mf.breakpoints() {
-            pts[..n].iter().for_each(|&x| push_inside(x));
-        }
-        let level = set.levels[k];
-        if set.implication == Implication::Min && level < 1.0 {
-            let (xs, n) = mf.level_crossings(level);
-            xs[..n].iter().for_each(|&x| push_inside(x));
-        }
-    }
-    insertion_sort(bps);
-
-    for w in bps.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        if b <= a {
-            continue;
-        }
-        let m = 0.5 * (a + b);
-        lines.clear();
-        for &k in active.iter() {
-            let (v, s) = set.terms[k].linear_piece(m);
-            let level = set.levels[k];
-            let line = match set.implication {
-                // The clip crossing is a breakpoint, so the term is wholly above or below
-                // the clip level on this interval.
-                Implication::Min if v > level => (level, 0.0),
-                Implication::Min => (v, s),
-                Implication::Product => (level * v, level * s),
-            };
-            if line.0 != 0.0 || line.1 != 0.0 {
-                lines.push(line);
-            }
-        }
-        if lines.is_empty() {
-            continue;
-        }
-        match set.aggregation {
-            Aggregation::Max => upper_envelope(a, b, m, lines, &mut f),
-            Aggregation::BoundedSum => bounded_sum(a, b, m, lines, true, &mut f),
-            // Unreachable for ProbOr (not piecewise linear, sampled instead).
-            Aggregation::Sum | Aggregation::ProbOr => bounded_sum(a, b, m, lines, false, &mut f),
-        }
-    }
-}
-
-/// Pieces of `max_i (v_i + s_i (x - m))` on `[a, b]`. Walks left to right, switching to
-/// the steeper line that overtakes the current one first; slopes strictly increase at
-/// each switch, so there are at most `lines.len()` pieces.
-fn upper_envelope(a: f64, b: f64, m: f64, lines: &[(f64, f64)], f: &mut impl FnMut(Piece)) {
-    let val = |i: usize, x: f64| lines[i].0 + lines[i].1 * (x - m);
-    let mut cur = 0;
-    let mut best = val(0, a);
-    for i in 1..lines.len() {
-        let v = val(i, a);
-        if v > best || (v == best && lines[i].1 > lines[cur].1) {
-            cur = i;
-            best = v;
-        }
-    }
-    let mut x = a;
-    loop {
-        let (vc, sc) = (val(cur, x), lines[cur].1);
-        let mut next_x = b;
-        let mut next = usize::MAX;
-        for (j, &(_, sj)) in lines.iter().enumerate() {
-            if sj <= sc {
-                continue;
-            }
-            // A line already above the current one (rounding) takes over at once.
-            let xc = (x + (vc - val(j, x)) / (sj - sc)).max(x);
-            if xc < next_x || (xc == next_x && next != usize::MAX && sj > lines[next].1) {
-                next_x = xc;
-                next = j;
-            }
-        }
-        if next_x > x {
-            f(Piece {
-                x0: x,
-                x1: next_x,
-                v0: vc.max(0.0),
-                v1: val(cur, next_x).max(0.0),
-            });
-        }
-        if next == usize::MAX {
-            break;
-        }
-        x = next_x;
-        cur = next;
-    }
-}
-
-/// Pieces of `min(1, Σ_i (v_i + s_i (x - m)))` on `[a, b]`, or of the plain sum when
-/// `cap` is false.
-fn bounded_sum(a: f64, b: f64, m: f64, lines: &[(f64, f64)], cap: bool, f: &mut impl FnMut(Piece)) {
-    let (v, s) = lines
-        .iter()
-        .fold((0.0, 0.0), |(v, s), &(vi, si)| (v + vi, s + si));
-    let top = if cap { 1.0 } else { f64::INFINITY };
-    let val = |x: f64| (v + s * (x - m)).clamp(0.0, top);
-    let mut emit = |x0: f64, x1: f64| {
-        f(Piece {
-            x0,
-            x1,
-            v0: val(x0),
-            v1: val(x1),
-        })
-    };
-    if cap && s != 0.0 {
-        let xc = m + (1.0 - v) / s;
-        if xc > a && xc < b {
-            emit(a, xc);
-            emit(xc, b);
-            return;
-        }
-    }
-    emit(a, b);
+    for_each_piece(&piece_set(set, active), bps, lines, f);
 }
 
 /// Pieces of the linear interpolant of `mu` sampled on the odd-sized grid.
-fn for_each_sampled_piece(set: &AggregatedSet, resolution: usize, mut f: impl FnMut(Piece)) {
+fn for_each_sampled_piece(set: &AggregatedSet, resolution: usize, mut f: impl FnMut(Piece<f64>)) {
     let (n, h) = grid(set.universe, resolution);
     let [lo, hi] = set.universe;
     let mut x0 = lo;
@@ -457,18 +327,4 @@ fn simpson_centroid(set: &AggregatedSet, resolution: usize) -> Option<f64> {
 fn grid(universe: [f64; 2], resolution: usize) -> (usize, f64) {
     let n = resolution.max(3) | 1;
     (n, (universe[1] - universe[0]) / (n - 1) as f64)
-}
-
-/// In-place ascending sort for the few dozen breakpoints of one evaluation; no
-/// allocation, and faster than the general sort at this size.
-pub(super) fn insertion_sort(v: &mut [f64]) {
-    for i in 1..v.len() {
-        let x = v[i];
-        let mut j = i;
-        while j > 0 && v[j - 1] > x {
-            v[j] = v[j - 1];
-            j -= 1;
-        }
-        v[j] = x;
-    }
 }

@@ -1,5 +1,7 @@
 //! Membership functions and the linguistic variables built from them.
 
+use fuzzy_l1_deploy::pwl::{Pwl, PwlTerm};
+
 use super::shapes::Shape;
 use crate::error::{check_all_finite, CoreError, Result};
 
@@ -96,29 +98,10 @@ impl MembershipFn {
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         match *self {
-            MembershipFn::Triangle { l, c, h } => {
-                // Written so that NaN fails the support test instead of reaching "peak".
-                if !(x >= l && x <= h) {
-                    0.0
-                } else if x < c {
-                    (x - l) / (c - l)
-                } else if x > c {
-                    (h - x) / (h - c)
-                } else {
-                    1.0
-                }
-            }
-            MembershipFn::Trapezoid { a, b, c, d } => {
-                if !(x >= a && x <= d) {
-                    0.0
-                } else if x < b {
-                    (x - a) / (b - a)
-                } else if x > c {
-                    (d - x) / (d - c)
-                } else {
-                    1.0
-                }
-            }
+            // The piecewise-linear shapes are the deployed controller's own code
+            // (`fuzzy_l1_deploy::pwl`), so simulation and deployment agree bit for bit.
+            MembershipFn::Triangle { l, c, h } => Pwl::Triangle { l, c, h }.eval(x),
+            MembershipFn::Trapezoid { a, b, c, d } => Pwl::Trapezoid { a, b, c, d }.eval(x),
             MembershipFn::Gaussian { mean, sigma } => {
                 if x.is_nan() {
                     0.0
@@ -189,30 +172,9 @@ impl MembershipFn {
     /// Meaningless (value, zero slope) for a Gaussian.
     #[inline]
     pub(crate) fn linear_piece(&self, x: f64) -> (f64, f64) {
-        match *self {
-            MembershipFn::Triangle { l, c, h } => {
-                if x <= l || x >= h {
-                    (0.0, 0.0)
-                } else if x < c {
-                    side((x - l) / (c - l), c - l)
-                } else if x > c {
-                    side((h - x) / (h - c), -(h - c))
-                } else {
-                    (1.0, 0.0)
-                }
-            }
-            MembershipFn::Trapezoid { a, b, c, d } => {
-                if x <= a || x >= d {
-                    (0.0, 0.0)
-                } else if x < b {
-                    side((x - a) / (b - a), b - a)
-                } else if x > c {
-                    side((d - x) / (d - c), -(d - c))
-                } else {
-                    (1.0, 0.0)
-                }
-            }
-            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => (self.eval(x), 0.0),
+        match self.pwl() {
+            Some(p) => p.linear_piece(x),
+            None => (self.eval(x), 0.0),
         }
     }
 
@@ -220,22 +182,40 @@ impl MembershipFn {
     /// as `(points, count)`. These are where a min-clipped copy has a kink.
     #[inline]
     pub(crate) fn level_crossings(&self, level: f64) -> ([f64; 2], usize) {
-        let (rise, fall) = match *self {
-            MembershipFn::Triangle { l, c, h } => ((l, c), (c, h)),
-            MembershipFn::Trapezoid { a, b, c, d } => ((a, b), (c, d)),
-            MembershipFn::Gaussian { .. } | MembershipFn::Other(_) => return ([0.0; 2], 0),
-        };
-        let mut out = [0.0; 2];
-        let mut n = 0;
-        if rise.1 > rise.0 {
-            out[n] = rise.0 + level * (rise.1 - rise.0);
-            n += 1;
+        match self.pwl() {
+            Some(p) => p.level_crossings(level),
+            None => ([0.0; 2], 0),
         }
-        if fall.1 > fall.0 {
-            out[n] = fall.1 - level * (fall.1 - fall.0);
-            n += 1;
+    }
+
+    /// The triangle or trapezoid as the deployed controller's type; `None` for the other
+    /// shapes.
+    #[inline(always)]
+    pub fn pwl(&self) -> Option<Pwl<f64>> {
+        match *self {
+            MembershipFn::Triangle { l, c, h } => Some(Pwl::Triangle { l, c, h }),
+            MembershipFn::Trapezoid { a, b, c, d } => Some(Pwl::Trapezoid { a, b, c, d }),
+            _ => None,
         }
-        (out, n)
+    }
+}
+
+/// The exact piece walk of `fuzzy_l1_deploy::pwl` over this crate's terms: triangles and
+/// trapezoids through [`Pwl`], a constant as a flat line without breakpoints.
+impl PwlTerm<f64> for MembershipFn {
+    #[inline]
+    fn breakpoints(&self) -> ([f64; 4], usize) {
+        MembershipFn::breakpoints(self).unwrap_or(([0.0; 4], 0))
+    }
+
+    #[inline]
+    fn level_crossings(&self, level: f64) -> ([f64; 2], usize) {
+        MembershipFn::level_crossings(self, level)
+    }
+
+    #[inline]
+    fn linear_piece(&self, x: f64) -> (f64, f64) {
+        MembershipFn::linear_piece(self, x)
     }
 }
 
@@ -360,28 +340,6 @@ impl Variable {
     pub(crate) fn labels_list(&self) -> String {
         let labels: Vec<&str> = self.terms.iter().map(|(l, _)| l.as_str()).collect();
         labels.join(", ")
-    }
-}
-
-/// `(value, slope)` on a sloped side of signed run `w` (positive rising): the slope is
-/// `1/w`, unless `|w|` is so small (subnormal) that `1/w` overflows. Such a side is
-/// narrower than any piece that matters (its area is below 1e-300), so it is taken as
-/// flat at its value there, which keeps every later sum finite: the set then integrates
-/// as if the side were vertical, as it nearly is.
-#[inline]
-fn side(value: f64, w: f64) -> (f64, f64) {
-    let slope = 1.0 / w;
-    if slope.is_finite() {
-        (value, slope)
-    } else {
-        (
-            if value.is_finite() {
-                value.clamp(0.0, 1.0)
-            } else {
-                0.5
-            },
-            0.0,
-        )
     }
 }
 

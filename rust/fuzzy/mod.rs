@@ -24,6 +24,7 @@
 
 mod defuzzify;
 pub mod engine;
+pub mod export;
 pub mod logic;
 pub mod mf;
 pub mod operators;
@@ -35,6 +36,7 @@ pub mod shapes;
 mod tests;
 
 pub use engine::{FuzzySystem, Workspace, DEFAULT_RESOLUTION};
+pub use export::flc_tables;
 pub use logic::{Connective, OrOp, RuleLogic};
 pub use mf::{MembershipFn, Variable};
 pub use operators::{Aggregation, AndOp, Defuzzifier, Implication};

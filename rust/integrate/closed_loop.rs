@@ -160,13 +160,42 @@ impl<'a> ClosedLoop<'a> {
     #[inline(always)]
     fn slow_rhs_n<const N: usize>(&self, t: f64, s: &[f64], c: f64, ds: &mut [f64]) {
         let plant = &self.model.plant;
-        let l = &self.layout;
         let x: &[f64; N] = s[..N].try_into().expect("state holds x");
         let w_in = match plant.channel {
             InputChannel::Lag { .. } => c,
             InputChannel::Identity => c - dot(&plant.km[..N], x),
             InputChannel::Gain(g) => g * (c - dot(&plant.km[..N], x)),
         };
+        self.driven_rhs_n::<N>(t, s, w_in, ds);
+    }
+
+    /// Writes the derivative of the plant alone (`ẋ`, `ζ̇` and, for a lag channel, `u̇a`)
+    /// into `ds[..slow_end (+ 1)]` for the total input `u_in` held from outside: the
+    /// sampled-data loop, where the controller runs in discrete time.
+    #[inline]
+    pub fn plant_rhs(&self, t: f64, s: &[f64], u_in: f64, ds: &mut [f64]) {
+        by_order!(self.layout.n, plant_rhs_n, self, t, s, u_in, ds)
+    }
+
+    #[inline(always)]
+    fn plant_rhs_n<const N: usize>(&self, t: f64, s: &[f64], u_in: f64, ds: &mut [f64]) {
+        let w_in = match (self.model.plant.channel, self.layout.ua) {
+            (InputChannel::Lag { omega_a }, Some(i)) => {
+                ds[i] = omega_a * (u_in - s[i]);
+                s[i]
+            }
+            (InputChannel::Gain(g), _) => g * u_in,
+            _ => u_in,
+        };
+        self.driven_rhs_n::<N>(t, s, w_in, ds);
+    }
+
+    /// `ẋ` and `ζ̇` for the input `w_in = W{u}` the plant receives.
+    #[inline(always)]
+    fn driven_rhs_n<const N: usize>(&self, t: f64, s: &[f64], w_in: f64, ds: &mut [f64]) {
+        let plant = &self.model.plant;
+        let l = &self.layout;
+        let x: &[f64; N] = s[..N].try_into().expect("state holds x");
         let z = match &plant.unmodeled {
             Some(um) => {
                 let v = um.drive.eval(x, t);

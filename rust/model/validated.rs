@@ -50,6 +50,9 @@ pub struct Model {
     /// runs what was asked for).
     pub integrator_note: Option<String>,
     pub sample_dt: f64,
+    /// The RK4 step `dt` (s): the step of RK4 runs and of the plant between the samples of
+    /// the discrete controller.
+    pub dt: f64,
     pub gamma1: f64,
     pub gamma2: f64,
     /// `P` (row-major `n × n`), kept for reporting.
@@ -474,6 +477,7 @@ impl Model {
             integrator,
             integrator_note,
             sample_dt: spec.sample_dt,
+            dt: spec.dt,
             gamma1: spec.gamma1,
             gamma2: spec.gamma2,
             p: p_rows,

@@ -7,6 +7,7 @@
 
 mod analysis;
 mod convert;
+mod deploy;
 mod errors;
 mod expr;
 mod fuzzy;
@@ -48,6 +49,14 @@ fn simulate<'py>(
     let m = Arc::clone(&model.inner);
     let gain = schedule_of(system);
     let out = run_interruptible(py, |cancel| core_simulate(&m, &gain, record, Some(cancel)))?;
+    outcome_dict(py, out)
+}
+
+/// A run's outcome as the dict `simulate` returns.
+pub(super) fn outcome_dict(
+    py: Python<'_>,
+    out: crate::run::simulate::SimOutcome,
+) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     let mt = &out.metrics;
     let metrics = PyDict::new(py);
@@ -196,6 +205,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
     paper::register(m)?;
     robust::register(m)?;
+    deploy::register(m)?;
     kinds::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -3,6 +3,10 @@
 
 pub mod batch;
 pub mod batch_models;
+pub mod discrete_check;
+pub mod discrete_controller;
+pub mod discrete_design;
+pub mod sampled;
 pub mod score;
 pub mod simulate;
 

@@ -46,7 +46,7 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    fn with_capacity(samples: usize, n: usize) -> Self {
+    pub(crate) fn with_capacity(samples: usize, n: usize) -> Self {
         let v = || Vec::with_capacity(samples);
         Trajectory {
             t: v(),
