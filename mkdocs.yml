@@ -26,6 +26,7 @@ nav:
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
       - Design analysis: ANALYSIS.md
+      - Deployment (C, Rust, Cortex-M4F): DEPLOY.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
       - Robustness and Monte Carlo: ROBUSTNESS.md
       - Reliability and limits: RELIABILITY.md
