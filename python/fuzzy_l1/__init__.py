@@ -13,6 +13,7 @@ optimisation. The simulation core is Rust; this package is the Python front.
 
 from ._analysis import L1Analysis, analyze, delay_margin, l1_norm
 from ._core import __version__
+from ._deploy import DiscreteCheck, DiscreteController, deploy
 from ._experiment import Experiment, load_experiment
 from ._model.fuzzy_gain import FuzzyGain, FuzzyRule, FuzzyVariable, Term
 from ._model.fuzzy_spec import FuzzySpec, PaperOutput
@@ -71,6 +72,8 @@ __all__ = [
     "ConfigError",
     "Choice",
     "DesignError",
+    "DiscreteCheck",
+    "DiscreteController",
     "DrawError",
     "Experiment",
     "FuzzyGain",
@@ -114,6 +117,7 @@ __all__ = [
     "analyze",
     "cost_batch",
     "delay_margin",
+    "deploy",
     "l1_norm",
     "load_experiment",
     "monte_carlo",

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, real_array
+from ._checks import FloatArray, check_int, check_real, real_array
 from ._limits import MAX_WORKERS
 from ._model.fuzzy_gain import FuzzyGain
 from ._model.scenario import Scenario
@@ -24,7 +24,15 @@ from .errors import ConfigError, OutOfRangeError, ShapeError
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["SCHEDULE_INPUTS", "SimResult", "simulate", "cost_batch", "resolve_gain"]
+__all__ = [
+    "DTYPES",
+    "SCHEDULE_INPUTS",
+    "SimResult",
+    "check_dtype",
+    "simulate",
+    "cost_batch",
+    "resolve_gain",
+]
 
 #: Inputs of a gain schedule's fuzzy system: the normalised ``e_n`` and ``ė_n``
 #: (docs/MODEL.md §3), in this order.
@@ -67,6 +75,10 @@ class SimResult:
     t_diverged: float | None = None
     integrator: str = "rk4"
     integrator_note: str | None = None
+    #: ``"continuous"`` or ``"discrete"`` (the deployed controller, sampled every
+    #: ``sample_time`` s, see docs/DEPLOY.md).
+    controller: str = "continuous"
+    sample_time: float | None = None
 
     @property
     def label(self) -> str:
@@ -123,12 +135,54 @@ def _check_scenario(scenario: Any) -> Scenario:
     return scenario
 
 
-def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> SimResult:
+#: Float types of the deployed controller.
+DTYPES = ("f32", "f64")
+
+#: Most samples of computation delay of a discrete run (the core's limit).
+MAX_DELAY_SAMPLES = 1000
+
+
+def check_dtype(dtype: Any) -> str:
+    """``dtype`` if it is ``"f32"`` or ``"f64"``, else a :class:`ConfigError` on ``dtype``."""
+    if not isinstance(dtype, str) or dtype not in DTYPES:
+        raise ConfigError(f"dtype: {dtype!r} is not one of 'f32', 'f64'", field="dtype")
+    return dtype
+
+
+def simulate(
+    scenario: Scenario,
+    gain: FuzzyGain | ArrayLike | None = None,
+    *,
+    controller: str = "continuous",
+    sample_time: float | None = None,
+    delay_samples: int = 0,
+    dtype: str = "f64",
+) -> SimResult:
     """Runs ``scenario`` with the fixed gain (``gain=None``), a :class:`FuzzyGain`, or the
-    paper FLC with the 9 output-MF parameters ``gain`` (array-like of length 9)."""
+    paper FLC with the 9 output-MF parameters ``gain`` (array-like of length 9).
+
+    ``controller="discrete"`` runs the deployed controller instead (docs/DEPLOY.md): the
+    plant integrated by RK4 at ``scenario.dt`` with the input held, the controller
+    stepped every ``sample_time`` s (a multiple of ``dt``; with a fuzzy gain it must
+    divide ``schedule.gain_period``) in ``dtype`` (``"f32"`` or ``"f64"``), its output
+    applied ``delay_samples`` samples late. ``omega_hat`` is then 1 and ``theta_hat`` 0
+    (the discrete law estimates ``σ̂`` only) and ``sigma_hat`` is ``σ̂_m``."""
     scenario = _check_scenario(scenario)
     g = resolve_gain(gain)
-    raw = _core.simulate(scenario.model, None if g is None else g.system, True)
+    system = None if g is None else g.system
+    if controller == "continuous":
+        raw = _core.simulate(scenario.model, system, True)
+        ts = None
+    elif controller == "discrete":
+        if sample_time is None:
+            raise ConfigError("sample_time: the discrete controller needs one (s)", "sample_time")
+        ts = check_real(sample_time, "sample_time", low=0.0, low_open=True)
+        d = check_int(delay_samples, "delay_samples", 0, MAX_DELAY_SAMPLES)
+        raw = _core.simulate_discrete(scenario.model, system, ts, check_dtype(dtype), d, True)
+    else:
+        raise ConfigError(
+            f"controller: {controller!r} is not one of 'continuous', 'discrete'", "controller"
+        )
     return SimResult(
         scenario=scenario,
         gain=g,
@@ -136,8 +190,8 @@ def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> S
         metrics=dict(raw["metrics"]),
         diverged=bool(raw["diverged"]),
         t_diverged=raw["t_diverged"],
-        integrator=scenario.model.integrator,
-        integrator_note=scenario.model.integrator_note,
+        integrator=scenario.model.integrator if ts is None else "rk4",
+        integrator_note=scenario.model.integrator_note if ts is None else None,
         t=raw["t"],
         r=raw["r"],
         y=raw["y"],
@@ -150,6 +204,8 @@ def simulate(scenario: Scenario, gain: FuzzyGain | ArrayLike | None = None) -> S
         omega_hat=raw["omega_hat"],
         theta_hat=raw["theta_hat"],
         sigma_hat=raw["sigma_hat"],
+        controller=controller,
+        sample_time=ts,
     )
 
 

@@ -180,10 +180,19 @@ fn schedule_dict<'py>(
     f.set_item("out_universe", t.out_universe.to_vec())?;
     let outs: Vec<(&str, Vec<f64>)> = t.out_terms[..t.n_out_terms].iter().map(pwl_list).collect();
     f.set_item("out_terms", outs)?;
-    f.set_item("antecedents", t.antecedents[..t.n_rules].to_vec())?;
-    f.set_item("consequents", t.consequents[..t.n_rules].to_vec())?;
+    // Small integers as Python ints (a list of u8 would become `bytes`).
+    let ante: Vec<[u32; 2]> = t.antecedents[..t.n_rules]
+        .iter()
+        .map(|a| a.map(u32::from))
+        .collect();
+    let cons: Vec<u32> = t.consequents[..t.n_rules]
+        .iter()
+        .map(|&c| c as u32)
+        .collect();
+    f.set_item("antecedents", ante)?;
+    f.set_item("consequents", cons)?;
     f.set_item("weights", t.weights[..t.n_rules].to_vec())?;
-    f.set_item("no_term", fuzzy_l1_deploy::NO_TERM)?;
+    f.set_item("no_term", fuzzy_l1_deploy::NO_TERM as u32)?;
     f.set_item("and", format!("{:?}", t.and).to_lowercase())?;
     f.set_item("implication", format!("{:?}", t.clip).to_lowercase())?;
     let agg = match t.combine {
