@@ -7,8 +7,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from fuzzy_l1 import FuzzyGain, paper_scenario
-from fuzzy_l1._deploy.export import ExportSource, export_c, export_rust
+from fuzzy_l1 import FuzzyGain, deploy, paper_scenario
+from fuzzy_l1._deploy.export import ExportSource
 from fuzzy_l1._native import _core
 
 #: Samples per case: thousands of controller steps, a few seconds under QEMU in f64.
@@ -30,6 +30,9 @@ def write(root: Path, case: int, gain: str, dtype: str, lang: str = "c") -> Path
     """The export folder of one case (``root/<lang>_<case>_<gain>_<dtype>``)."""
     out = root / f"{lang}_{case}_{gain}_{dtype}"
     if not (out / "fuzzy_l1_export.json").exists():
-        fn = export_c if lang == "c" else export_rust
-        fn(source(case, gain, dtype), out, vector_steps=STEPS)
+        fuzzy = FuzzyGain.paper() if gain == "fuzzy" else None
+        # Case 3 under the fixed gain diverges (its vectors stop there): built anyway.
+        ctl = deploy(paper_scenario(case), fuzzy, sample_time=TS, dtype=dtype, allow_unstable=True)
+        write = ctl.export_c if lang == "c" else ctl.export_rust
+        write(out, vector_steps=STEPS)
     return out

@@ -15,6 +15,7 @@ Examples::
     fuzzy-l1 reproduce --quick --out smoke         # tiny sizes, seconds
     fuzzy-l1 export --gain run1/result.json --format fis -o flc.fis   # docs/INTEROP.md
     fuzzy-l1 simulate --case 1 --fis flc.fis       # a MATLAB/Octave Mamdani FLC
+    fuzzy-l1 deploy --case 1 --gain fuzzy --ts 1e-3 --dtype f32 --lang c --out flc_c
 
 Your own plant (scenario files, docs/SCENARIO_FILES.md):
 
@@ -51,6 +52,7 @@ from .._simulation import simulate
 from .._tune.optimize import optimize
 from .._tune.result import check_result_path
 from ..errors import ConfigError, FuzzyL1Error, OutputError
+from .cli_deploy import add_deploy, cmd_deploy
 from .cli_files import add_examples, cmd_init, experiment_of, gain_of, pso_overrides, show_file
 from .cli_robust import add_montecarlo, add_robust_options, cmd_montecarlo, uncertainty_of
 from .reproduce import reproduce
@@ -136,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_analyze(sub)
     _add_interop(sub, sim)
+    add_deploy(sub, _add_case)
 
     ini = sub.add_parser("init", help="write the paper's three cases as scenario files")
     ini.add_argument("dir", type=Path, help="folder to write paper_case{1,2,3}.toml into")
@@ -398,6 +401,12 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_deploy(args: argparse.Namespace) -> int:
+    sc = _scenario(args)
+    exp = experiment_of(args) if args.scenario is not None else None
+    return cmd_deploy(args, sc, gain_of(args.gain, exp))
+
+
 def _cmd_init(args: argparse.Namespace) -> int:
     return cmd_init(args)
 
@@ -432,6 +441,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers["analyze"] = _cmd_analyze
     handlers["export"] = _cmd_export
     handlers["montecarlo"] = _cmd_montecarlo
+    handlers["deploy"] = _cmd_deploy
     try:
         return handlers[args.command](args)
     except FuzzyL1Error as exc:

@@ -3,6 +3,8 @@ with the no_std crate's own ``step`` (docs/DEPLOY.md)."""
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -13,6 +15,7 @@ from .._model.fuzzy_gain import FuzzyGain
 from .._model.scenario import Scenario
 from .._native import _core
 from .check import DiscreteCheck, gain_grid, run_check
+from .export import DEFAULT_VECTOR_STEPS, ExportSource, export_c, export_rust
 
 __all__ = ["DiscreteController"]
 
@@ -107,3 +110,35 @@ class DiscreteController:
         :class:`DiscreteCheck` for what it does not cover)."""
         ks = gain_grid(self.scenario.schedule.k_fixed, self.gain)
         return run_check(self.scenario.model, ks, self.sample_time, self.gain is not None)
+
+    def _export_source(self) -> ExportSource:
+        """A fresh controller of this design for the exports to record with (this one's
+        state is left as it is)."""
+        system = None if self.gain is None else self.gain.system
+        core = _core.DiscreteController(self.scenario.model, system, self.sample_time, self.dtype)
+        if self.gain is None:
+            label = f"fixed, k = {self.scenario.schedule.k_fixed:g} 1/s"
+        else:
+            desc = self.gain.description()
+            label = "fuzzy: " + ("; ".join(desc.get("notes", [])) or str(desc.get("name")))
+        return ExportSource(self.scenario, system, label, self.sample_time, core)
+
+    def export_c(
+        self, dir: str | os.PathLike[str], *, vector_steps: int = DEFAULT_VECTOR_STEPS
+    ) -> Path:
+        """Write the controller as C99 into the folder ``dir``: ``l1_ctrl.h``,
+        ``l1_ctrl.c``, and the first ``vector_steps`` samples of
+        ``simulate(controller="discrete")`` as test vectors with their replay
+        (``l1_ctrl_vectors.{h,c}``, ``l1_ctrl_test.c``). ``dir`` must be missing, empty or
+        hold only an earlier export's unchanged files (an :class:`~fuzzy_l1.errors.
+        OutputError` naming ``dir`` otherwise, nothing written). Returns the folder."""
+        return export_c(self._export_source(), dir, vector_steps)
+
+    def export_rust(
+        self, dir: str | os.PathLike[str], *, vector_steps: int = DEFAULT_VECTOR_STEPS
+    ) -> Path:
+        """Write the controller as the Rust crate ``l1_ctrl`` into the folder ``dir``: the
+        design as a ``const`` over the vendored controller crate, and a test replaying
+        the first ``vector_steps`` samples of the simulation (``cargo test``). The folder
+        rules are those of :meth:`export_c`. Returns the folder."""
+        return export_rust(self._export_source(), dir, vector_steps)
