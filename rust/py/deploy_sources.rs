@@ -9,7 +9,10 @@ use pyo3::prelude::*;
 const SOURCES: &[(&str, &str)] = &[
     ("Cargo.toml", include_str!("../../deploy/Cargo.toml")),
     ("src/lib.rs", include_str!("../../deploy/src/lib.rs")),
-    ("src/controller.rs", include_str!("../../deploy/src/controller.rs")),
+    (
+        "src/controller.rs",
+        include_str!("../../deploy/src/controller.rs"),
+    ),
     ("src/design.rs", include_str!("../../deploy/src/design.rs")),
     ("src/exp.rs", include_str!("../../deploy/src/exp.rs")),
     ("src/filter.rs", include_str!("../../deploy/src/filter.rs")),
