@@ -29,8 +29,13 @@ def test_the_vendored_sources_are_the_deploy_crate_itself():
 
 
 @pytest.fixture(scope="module")
-def crate(tmp_path_factory):
-    return write(tmp_path_factory.mktemp("rust_exports"), 3, "fuzzy", "f32", lang="rust")
+def root(tmp_path_factory):
+    return tmp_path_factory.mktemp("rust_exports")
+
+
+@pytest.fixture(params=["f32", "f64"])
+def crate(request, root):
+    return write(root, 3, "fuzzy", request.param, lang="rust")
 
 
 def _cargo_test(folder: Path) -> subprocess.CompletedProcess[str]:
@@ -42,14 +47,15 @@ def _cargo_test(folder: Path) -> subprocess.CompletedProcess[str]:
 
 def test_cargo_test_replays_the_vectors(crate):
     assert (crate / "fuzzy-l1-deploy" / "src" / "lib.rs").is_file()
-    data = np.frombuffer((crate / "tests" / "vectors.bin").read_bytes(), dtype="<f4")
-    assert data.size == STEPS * (2 + 2 + 3 + 2 + 1 + 2)
+    size = (crate / "tests" / "vectors.bin").stat().st_size
+    assert size in (STEPS * 12 * 4, STEPS * 12 * 8)  # x (2), r, ṙ; u, k, u_ad, σ̂ (2), ξ, x̂ (2)
     proc = _cargo_test(crate)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "1 passed" in proc.stdout
 
 
-def test_cargo_test_fails_on_a_changed_vector(crate, tmp_path):
+def test_cargo_test_fails_on_a_changed_vector(root, tmp_path):
+    crate = write(root, 3, "fuzzy", "f32", lang="rust")
     bad = tmp_path / "bad"
     shutil.copytree(crate, bad, ignore=shutil.ignore_patterns("target"))
     data = bytearray((bad / "tests" / "vectors.bin").read_bytes())
