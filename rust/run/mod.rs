@@ -14,3 +14,5 @@ pub mod simulate;
 mod limits_tests;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod discrete_tests;
