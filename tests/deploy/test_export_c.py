@@ -15,7 +15,9 @@ import pytest
 from _exports import CASES, STEPS, TS, source, write
 from _toolchain import STRICT, build_host, need
 
+from fuzzy_l1 import deploy, paper_scenario
 from fuzzy_l1._native import _core
+from fuzzy_l1.errors import OutOfRangeError, OutputError
 
 SOURCES = ("l1_ctrl.c", "l1_ctrl_vectors.c", "l1_ctrl_test.c")
 
@@ -113,3 +115,16 @@ def test_the_header_names_the_design(root):
     assert "scenario: paper case 2" in head
     assert "gain: fuzzy" in head and "Ts: 0.001 s" in head and "dtype: f32 (float)" in head
     assert "typedef float l1_ctrl_real;" in text
+
+
+def test_export_into_someone_elses_folder_is_a_typed_error(tmp_path):
+    ctl = deploy(paper_scenario(1), None, sample_time=TS, dtype="f32")
+    (tmp_path / "main.c").write_text("int main(void) { return 0; }\n")
+    for export in (ctl.export_c, ctl.export_rust):
+        with pytest.raises(OutputError) as info:
+            export(tmp_path, vector_steps=10)
+        assert info.value.field == "dir" and "main.c" in str(info.value)
+    assert [p.name for p in tmp_path.iterdir()] == ["main.c"]
+    with pytest.raises(OutOfRangeError) as bad:
+        ctl.export_c(tmp_path / "new", vector_steps=0)
+    assert bad.value.field == "vector_steps" and not (tmp_path / "new").exists()
