@@ -144,7 +144,9 @@ def c_sources(design: Mapping[str, Any], dtype: str, about: Mapping[str, str]) -
         dtype=dtype,
     )
     source = template("l1_ctrl.c.in").substitute(
-        banner=banner("l1_ctrl.c", about), design=_design(design, dtype)
+        banner=banner("l1_ctrl.c", about),
+        flc=template("l1_ctrl_flc.c.in").template,
+        design=_design(design, dtype),
     )
     return {"l1_ctrl.h": header.encode("ascii"), "l1_ctrl.c": source.encode("ascii")}
 
