@@ -7,6 +7,8 @@
 
 mod analysis;
 mod convert;
+mod deploy;
+mod deploy_sources;
 mod errors;
 mod expr;
 mod fuzzy;
@@ -50,6 +52,14 @@ fn simulate<'py>(
     let m = Arc::clone(&model.inner);
     let gain = schedule_of(system);
     let out = run_interruptible(py, |cancel| core_simulate(&m, &gain, record, Some(cancel)))?;
+    outcome_dict(py, out)
+}
+
+/// A run's outcome as the dict `simulate` returns.
+pub(super) fn outcome_dict(
+    py: Python<'_>,
+    out: crate::run::simulate::SimOutcome,
+) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     let mt = &out.metrics;
     let metrics = PyDict::new(py);
@@ -210,7 +220,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER_REFERENCE_PARAMS", PAPER_REFERENCE_PARAMS.to_vec())?;
     paper::register(m)?;
     robust::register(m)?;
+    deploy::register(m)?;
     kinds::register(m)?;
+    deploy_sources::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -3,6 +3,10 @@
 
 pub mod batch;
 pub mod batch_models;
+pub mod discrete_check;
+pub mod discrete_controller;
+pub mod discrete_design;
+pub mod sampled;
 pub mod guarded;
 pub mod score;
 pub mod simulate;
@@ -12,3 +16,5 @@ pub mod stepping;
 mod limits_tests;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod discrete_tests;
