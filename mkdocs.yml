@@ -26,6 +26,7 @@ nav:
       - Fuzzy gain: FUZZY_GAIN.md
       - Optimisation: OPTIMIZE.md
       - Design analysis: ANALYSIS.md
+      - Deploying the controller: DEPLOY.md
       - MATLAB, Octave and fuzzylite files: INTEROP.md
       - Robustness and Monte Carlo: ROBUSTNESS.md
       - Reliability and limits: RELIABILITY.md

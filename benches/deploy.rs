@@ -17,7 +17,9 @@ fn design(fuzzy: bool) -> DiscreteDesign {
     s.integrator = IntegratorSpec::Rk4;
     let model = Model::new(&s).expect("model");
     let gain = if fuzzy {
-        GainSchedule::Fuzzy(Box::new(paper_system(&PAPER_REFERENCE_PARAMS).expect("flc")))
+        GainSchedule::Fuzzy(Box::new(
+            paper_system(&PAPER_REFERENCE_PARAMS).expect("flc"),
+        ))
     } else {
         GainSchedule::Fixed
     };

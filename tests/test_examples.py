@@ -69,3 +69,9 @@ def test_robustness_study(tmp_path):
     assert "PSO robust" in stdout and "fixed k = 20" in stdout
     assert (tmp_path / "ROBUSTNESS_table.md").is_file()
     assert _is_png(tmp_path / "figures" / "robustness_distributions.png")
+
+
+def test_deploy_convergence_quick(tmp_path):
+    stdout = _run("deploy_convergence.py", "--quick", "--out", str(tmp_path / "t.md"), cwd=tmp_path)
+    assert "| 1, fuzzy |" in stdout and "| 3, fixed k = 20 | — (continuous diverges)" in stdout
+    assert (tmp_path / "t.md").read_text(encoding="utf-8").startswith("| case, gain |")

@@ -19,6 +19,10 @@
 //! same bits.
 
 #![no_std]
+// Validation is written as `!(x > bound)` on purpose: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// The split ln 2 constants are written with fdlibm's digits, as published.
+#![allow(clippy::excessive_precision)]
 // The small fixed-size loops index several arrays at once.
 #![allow(clippy::needless_range_loop)]
 

@@ -77,7 +77,7 @@ impl Real for f64 {
     // fdlibm's split of ln 2.
     const LN2_HI: Self = 6.931_471_803_691_238_164_90e-01;
     const LN2_LO: Self = 1.908_214_929_270_587_700_02e-10;
-    const INV_LN2: Self = 1.442_695_040_888_963_387_00e+00;
+    const INV_LN2: Self = core::f64::consts::LOG2_E;
     const EXP_MAX: Self = 709.0;
     const EXP_MIN: Self = -708.0;
     const NAME: &'static str = "double";
@@ -123,7 +123,7 @@ impl Real for f32 {
     // fdlibm's split of ln 2 for single precision.
     const LN2_HI: Self = 6.931_381_225_6e-01;
     const LN2_LO: Self = 9.058_000_614_5e-06;
-    const INV_LN2: Self = 1.442_695_040_9e+00;
+    const INV_LN2: Self = core::f32::consts::LOG2_E;
     const EXP_MAX: Self = 88.0;
     const EXP_MIN: Self = -87.0;
     const NAME: &'static str = "float";

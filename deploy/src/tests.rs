@@ -87,9 +87,7 @@ fn general_zoh_matches_the_integrated_ode() {
         let rhs = |z: &[f64; 2]| {
             let y: f64 = (0..m).map(|i| f.num[i] * z[i]).sum();
             let mut dz = [0.0; 2];
-            for i in 0..m - 1 {
-                dz[i] = z[i + 1];
-            }
+            dz[..m - 1].copy_from_slice(&z[1..m]);
             let last: f64 = (0..m).map(|j| -f.den[j] * z[j]).sum();
             dz[m - 1] = last + k * (w - y);
             dz

@@ -7,7 +7,7 @@ section's ``kind`` picks the keys the core reads; the others may be present and 
 ignored (``Scenario.to_core()`` writes every field of every section).
 """
 
-from typing import Literal, NotRequired, Required, TypeAlias, TypedDict, final, type_check_only
+from typing import Any, Literal, NotRequired, Required, TypeAlias, TypedDict, final, type_check_only
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,6 +20,11 @@ __all__ = [
     "simulate_models",
     "cost_matrix",
     "cost",
+    "DiscreteController",
+    "simulate_discrete",
+    "discrete_radius",
+    "discrete_loop_matrix",
+    "largest_stable_ts",
     "project",
     "expr_eval",
     "expr_rate",
@@ -320,6 +325,44 @@ def cost_batch(
     model: Model, params: NDArray[np.float64], workers: int | None = None
 ) -> NDArray[np.float64]: ...
 def cost(model: Model, system: FuzzySystem | None = None) -> float: ...
+
+@final
+class DiscreteController:
+    """The deployed controller of a model and gain at a sample time, in f32 or f64."""
+
+    def __new__(
+        cls, model: Model, system: FuzzySystem | None, ts: float, dtype: str
+    ) -> DiscreteController: ...
+    def step(self, x: list[float], r: float, r_dot: float) -> float: ...
+    def reset(self) -> None: ...
+    @property
+    def dtype(self) -> str: ...
+    def telemetry(self) -> dict[str, Any]: ...
+    def design(self) -> dict[str, Any]: ...
+    def filter_step(self, k: float) -> tuple[list[list[float]], list[float], list[float]]: ...
+
+def simulate_discrete(
+    model: Model,
+    system: FuzzySystem | None,
+    ts: float,
+    dtype: str = "f64",
+    delay_samples: int = 0,
+    record: bool = True,
+) -> SimulateOutput: ...
+def discrete_radius(
+    model: Model, ts: float, ks: list[float], delay_samples: int = 0
+) -> list[float]: ...
+def discrete_loop_matrix(
+    model: Model, ts: float, k: float, delay_samples: int = 0
+) -> NDArray[np.float64]: ...
+def largest_stable_ts(
+    model: Model,
+    ks: list[float],
+    delay_samples: int,
+    lo: float,
+    hi: float,
+    scan: int = 120,
+) -> float | None: ...
 
 @type_check_only
 class ManyModelsOutput(TypedDict, total=False):

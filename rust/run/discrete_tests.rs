@@ -25,7 +25,10 @@ fn deployed_flc_is_the_engine_bit_for_bit() {
             let want = sys.evaluate(&[a, b], &mut ws);
             assert_eq!(tables.evaluate([a, b]), want, "at ({a}, {b})");
             let got32 = t32.evaluate([a as f32, b as f32]).unwrap() as f64;
-            assert!((got32 - want.unwrap()).abs() < 1e-4 * want.unwrap(), "f32 at ({a}, {b})");
+            assert!(
+                (got32 - want.unwrap()).abs() < 1e-4 * want.unwrap(),
+                "f32 at ({a}, {b})"
+            );
         }
     }
 }
@@ -53,7 +56,10 @@ fn first_step_from_rest() {
         let t = c.telemetry();
         for i in 0..2 {
             let want = d.h[i * 2] * u_ad;
-            assert!((t.x_hat[i] - want).abs() <= tol * want.abs().max(1e-12), "{p:?} x̂[{i}]");
+            assert!(
+                (t.x_hat[i] - want).abs() <= tol * want.abs().max(1e-12),
+                "{p:?} x̂[{i}]"
+            );
         }
     }
 }
@@ -63,7 +69,10 @@ fn first_step_from_rest() {
 #[test]
 fn sampled_cost_converges_at_first_order() {
     let m = model(1, 1.0);
-    let jc = simulate(&m, &GainSchedule::Fixed, false, None).unwrap().metrics.cost;
+    let jc = simulate(&m, &GainSchedule::Fixed, false, None)
+        .unwrap()
+        .metrics
+        .cost;
     let dj: Vec<f64> = [1e-4, 2e-4, 4e-4]
         .iter()
         .map(|&ts| {

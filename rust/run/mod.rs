@@ -11,8 +11,8 @@ pub mod score;
 pub mod simulate;
 
 #[cfg(test)]
+mod discrete_tests;
+#[cfg(test)]
 mod limits_tests;
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-mod discrete_tests;

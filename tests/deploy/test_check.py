@@ -60,7 +60,7 @@ def test_largest_stable_ts_matches_scipy(case: int) -> None:
     sc = fl.paper_scenario(case, integrator="rk4")
     gain = fl.PAPER_REFERENCE_PARAMS if case == 3 else None
     chk = fl.deploy(sc, gain, sample_time=2e-4).check()
-    ks = chk.ks if case != 3 else chk.ks[:: 6]
+    ks = chk.ks if case != 3 else chk.ks[::6]
     for delay, ts_max in ((0, chk.largest_stable_ts), (1, chk.largest_stable_ts_delayed)):
         assert ts_max is not None and 1e-5 < ts_max < 1.0
         below = max(_radius(sc, ts_max * (1 - 1e-3), k, delay) for k in ks)

@@ -54,6 +54,7 @@ def test_estimate_is_deadbeat_under_a_constant_matched_disturbance() -> None:
     want_xt = -phi @ b * dist
     want_sigma = np.linalg.solve(bbar, e @ b * dist)
     x = np.zeros(2)
+    xt = np.zeros(2)
     for step in range(5):
         ctl.step(x, math.cos(0.5e-3 * step), 0.0)
         t = ctl.telemetry

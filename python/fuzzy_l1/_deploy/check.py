@@ -58,6 +58,7 @@ class DiscreteCheck:
 
     def summary(self) -> str:
         """A few lines for a terminal."""
+
         def ts(v: float | None) -> str:
             return "none" if v is None else f"{v:.4g} s"
 
