@@ -11,7 +11,7 @@ use super::errors::IntoPyResult;
 use super::fuzzy::{schedule_of, PyFuzzySystem};
 use super::interrupt::run_interruptible;
 use super::model::PyModel;
-use super::outcome_dict;
+use super::outcome::outcome_dict;
 use crate::error::CoreError;
 use crate::run::discrete_check;
 use crate::run::discrete_controller::{controller, DynController, Precision};

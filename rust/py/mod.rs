@@ -14,12 +14,13 @@ mod fuzzy;
 mod interrupt;
 mod kinds;
 mod model;
+mod outcome;
 mod paper;
 mod robust;
 
 use std::sync::Arc;
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -34,6 +35,7 @@ use errors::{to_pyerr, IntoPyResult};
 use fuzzy::{schedule_of, PyFuzzySystem};
 use interrupt::run_interruptible;
 use model::PyModel;
+use outcome::outcome_dict;
 
 /// Simulates `model` with the fixed gain (`system=None`) or a fuzzy system; returns a
 /// dict of numpy arrays (`t, r, y, e, u, u_ad, k, x, x_hat, omega_hat, theta_hat,
@@ -50,65 +52,6 @@ fn simulate<'py>(
     let gain = schedule_of(system);
     let out = run_interruptible(py, |cancel| core_simulate(&m, &gain, record, Some(cancel)))?;
     outcome_dict(py, out)
-}
-
-/// A run's outcome as the dict `simulate` returns.
-pub(super) fn outcome_dict(
-    py: Python<'_>,
-    out: crate::run::simulate::SimOutcome,
-) -> PyResult<Bound<'_, PyDict>> {
-    let d = PyDict::new(py);
-    let mt = &out.metrics;
-    let metrics = PyDict::new(py);
-    for (k, v) in [
-        ("cost", mt.cost),
-        ("ise", mt.ise),
-        ("iae", mt.iae),
-        ("rms_e", mt.rms_e),
-        ("max_abs_e", mt.max_abs_e),
-        ("max_abs_u", mt.max_abs_u),
-        ("peak_abs_u", mt.peak_abs_u),
-        ("tv_u", mt.tv_u),
-        ("k_min", mt.k_min),
-        ("k_max", mt.k_max),
-    ] {
-        metrics.set_item(k, v)?;
-    }
-    for (k, v) in [
-        ("clamp_count", mt.clamp_count),
-        ("no_rule_count", mt.no_rule_count),
-        ("gain_updates", mt.gain_updates),
-        ("n_samples", mt.n_samples),
-        ("steps", mt.steps),
-        ("substeps", mt.substeps),
-    ] {
-        metrics.set_item(k, v)?;
-    }
-    d.set_item("cost", mt.cost)?;
-    d.set_item("metrics", metrics)?;
-    d.set_item("diverged", out.diverged)?;
-    d.set_item("t_diverged", out.t_diverged)?;
-    if let Some(tr) = out.trajectory {
-        let n = tr.n;
-        let ns = tr.t.len();
-        for (k, v) in [
-            ("t", tr.t),
-            ("r", tr.r),
-            ("y", tr.y),
-            ("e", tr.e),
-            ("u", tr.u),
-            ("u_ad", tr.u_ad),
-            ("k", tr.k),
-            ("omega_hat", tr.omega_hat),
-            ("theta_hat", tr.theta_hat),
-            ("sigma_hat", tr.sigma_hat),
-        ] {
-            d.set_item(k, PyArray1::from_vec(py, v))?;
-        }
-        d.set_item("x", PyArray1::from_vec(py, tr.x).reshape([ns, n])?)?;
-        d.set_item("x_hat", PyArray1::from_vec(py, tr.x_hat).reshape([ns, n])?)?;
-    }
-    Ok(d)
 }
 
 /// Costs of the paper FLC for each row of `params` (shape `(n, 9)`), on `workers`
