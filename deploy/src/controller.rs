@@ -108,6 +108,13 @@ impl<F: Real, const N: usize> State<F, N> {
         &self.t
     }
 
+    /// Starts the predictor at `x_hat` instead of 0 (a plant that does not start at rest:
+    /// typically the first measured state); call after `new` or a reset, before the first
+    /// step.
+    pub fn start_predictor(&mut self, x_hat: &[F; N]) {
+        self.t.x_hat = *x_hat;
+    }
+
     /// The filter's discrete update at the gain in force.
     pub fn filter_step(&self) -> &FilterStep<F> {
         &self.filter

@@ -50,6 +50,8 @@ pub trait DynController: Send + Sync {
     fn step(&mut self, x: &[f64], r: f64, r_dot: f64) -> f64;
     /// Back to rest.
     fn reset(&mut self);
+    /// Starts the predictor at `x_hat` (`f64`, length at least the order).
+    fn start_predictor(&mut self, x_hat: &[f64]);
     /// The gain in force.
     fn k(&self) -> f64;
     /// `σ̂_m` and `u_ad` of the last step.
@@ -77,6 +79,11 @@ impl<F: Real + Send + Sync, const N: usize> DynController for Owned<F, N> {
 
     fn reset(&mut self) {
         self.state = State::new(&self.design);
+    }
+
+    fn start_predictor(&mut self, x_hat: &[f64]) {
+        let v: [F; N] = core::array::from_fn(|i| F::from_f64(x_hat[i]));
+        self.state.start_predictor(&v);
     }
 
     fn k(&self) -> f64 {

@@ -6,15 +6,15 @@ pub mod batch_models;
 pub mod discrete_check;
 pub mod discrete_controller;
 pub mod discrete_design;
-pub mod sampled;
 pub mod guarded;
+pub mod sampled;
 pub mod score;
 pub mod simulate;
 pub mod stepping;
 
 #[cfg(test)]
+mod discrete_tests;
+#[cfg(test)]
 mod limits_tests;
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-mod discrete_tests;

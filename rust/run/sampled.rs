@@ -132,7 +132,10 @@ fn run_loop(
     let dt = model.dt;
     let cl = ClosedLoop::new(model, model.schedule.k_fixed);
     let dim = cl.layout.slow_end + cl.layout.ua.map_or(0, |_| 1);
+    // The plant starts at x0 (its other states at rest) and the predictor at xhat0.
     let mut s: State = [0.0; MAX_STATE];
+    s[..n].copy_from_slice(&model.signals.x0[..n]);
+    ctl.start_predictor(&model.signals.xhat0[..n]);
     let mut rk = Box::<Rk4<MAX_STATE>>::default();
     let mut scorer = Scorer::new(model.gamma1, model.gamma2, model.sample_dt);
     let samples = (n_ticks / per_sample + 1) as usize;
@@ -151,7 +154,11 @@ fn run_loop(
         let t = i as f64 * dt;
         if i % per_ts == 0 && i < n_ticks {
             let (r, dr) = model.reference.eval(t);
-            queue.push_back(ctl.step(&s[..n], r, dr));
+            // The controller reads the measured state: sensor noise sampled at its instants.
+            let mut x = [0.0; MAX_N];
+            x[..n].copy_from_slice(&s[..n]);
+            let measured = model.signals.measured(t, &x);
+            queue.push_back(ctl.step(&measured[..n], r, dr));
             u_applied = queue.pop_front().unwrap_or(0.0);
             input.changes.push_back((t, u_applied));
         }
@@ -160,6 +167,15 @@ fn run_loop(
             let y = model.plant.output(&s[..n]);
             let (sigma_m, u_ad) = ctl.sigma_m_u_ad();
             scorer.sample(r - y, u_applied, ctl.k());
+            // The noise on the measured output at this sample, reported beside J.
+            let mut x = [0.0; MAX_N];
+            x[..n].copy_from_slice(&s[..n]);
+            let measured = model.signals.measured(t, &x);
+            let mut noise = [0.0; MAX_N];
+            for j in 0..n {
+                noise[j] = measured[j] - x[j];
+            }
+            scorer.sample_noise(model.plant.output(&noise[..n]));
             if let Some(tr) = traj.as_mut() {
                 ctl.x_hat(&mut x_hat[..n]);
                 tr.t.push(t);
@@ -175,6 +191,7 @@ fn run_loop(
                 tr.omega_hat.push(1.0);
                 tr.theta_hat.push(0.0);
                 tr.sigma_hat.push(sigma_m);
+                tr.noise.extend_from_slice(&noise[..n]);
             }
             if !scorer.cost_is_finite() {
                 t_div = Some(t);
@@ -216,5 +233,7 @@ fn run_loop(
         diverged: t_div.is_some(),
         t_diverged: t_div,
         trajectory: traj,
+        integrator: crate::model::IntegratorSpec::Rk4,
+        note: None,
     })
 }
