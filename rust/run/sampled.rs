@@ -168,12 +168,9 @@ fn run_loop(
             let (sigma_m, u_ad) = ctl.sigma_m_u_ad();
             scorer.sample(r - y, u_applied, ctl.k());
             // The noise on the measured output at this sample, reported beside J.
-            let mut x = [0.0; MAX_N];
-            x[..n].copy_from_slice(&s[..n]);
-            let measured = model.signals.measured(t, &x);
-            let mut noise = [0.0; MAX_N];
-            for j in 0..n {
-                noise[j] = measured[j] - x[j];
+            let (mut noise, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
+            if let Some(nz) = &model.signals.noise {
+                nz.value_rate(t, &mut noise, &mut rate);
             }
             scorer.sample_noise(model.plant.output(&noise[..n]));
             if let Some(tr) = traj.as_mut() {

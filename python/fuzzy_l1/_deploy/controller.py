@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike
 from .._checks import real_array
 from .._model.fuzzy_gain import FuzzyGain
 from .._model.scenario import Scenario
+from .._native import _core
 from .check import DiscreteCheck, gain_grid, run_check
 from .export import DEFAULT_VECTOR_STEPS, ExportSource, export_c, export_rust
 
