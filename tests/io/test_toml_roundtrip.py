@@ -32,7 +32,9 @@ def paper_experiment_from_code(case: int) -> f.Experiment:
         plant=plant,
         t_end=8.0,
         dt=2e-6 if case == 3 else 1e-5,
-        integrator=f.Integrator(kind="rk4") if case == 3 else f.Integrator(),
+        # Case 3 (poles −84) on the guarded multirate default at a 0.2 ms macro step
+        # (docs/MODEL.md §6.4).
+        integrator=f.Integrator(macro_step=2e-4) if case == 3 else f.Integrator(),
     )
     return f.Experiment(sc, f.FuzzySpec.paper(), f.PsoSettings())
 
