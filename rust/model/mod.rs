@@ -1,7 +1,7 @@
 //! The model layer: what one experiment is, as plain data ([`spec`]) and validated and
-//! designed ([`validated`]), with the pieces it is built from: the plant ([`plant`],
-//! [`nonlinearity`]), the reference ([`reference`](mod@reference)), the L1 controller
-//! ([`l1`]), the gain schedule ([`schedule`]), the signals that perturb the loop
+//! designed ([`validated`], on the tick grid of [`timing`]), with the pieces it is built
+//! from: the plant ([`plant`], [`nonlinearity`]), the reference
+//! ([`reference`](mod@reference)), the L1 controller ([`l1`]), the gain schedule ([`schedule`]), the signals that perturb the loop
 //! ([`signals`]: [`disturbance`], [`noise`], initial states), the integrator settings
 //! ([`integrator`]) and where the multirate scheme is checked accurate ([`coverage`]).
 //!
@@ -19,8 +19,10 @@ pub mod reference;
 pub mod schedule;
 pub mod signals;
 pub mod spec;
+pub mod timing;
 pub mod validated;
 
 pub use integrator::{IntegratorSpec, MultirateSettings, STARTUP_DECAYS};
 pub use spec::{Feedback, L1Spec, ModelSpec, PlantSpec, ScheduleSpec, UnmodeledSpec};
-pub use validated::{Model, Timing, MAX_SAMPLES, MAX_TICKS};
+pub use timing::{Timing, MAX_SAMPLES, MAX_TICKS};
+pub use validated::Model;

@@ -13,7 +13,7 @@ use crate::integrate::multirate::{MacroStep, Multirate};
 use crate::integrate::stiffness::{AmRate, Stiffness};
 use crate::integrate::Rk4;
 use crate::model::schedule::{GainSchedule, Scheduler};
-use crate::model::validated::Timing;
+use crate::model::timing::Timing;
 use crate::model::{IntegratorSpec, Model, MultirateSettings};
 use crate::num::{dot, MAX_N};
 
