@@ -77,6 +77,15 @@ impl Signals {
         }
     }
 
+    /// The sensor noise `n(t)` and its rate (zeros without noise).
+    pub fn noise_at(&self, t: f64) -> ([f64; MAX_N], [f64; MAX_N]) {
+        let (mut v, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
+        if let Some(nz) = &self.noise {
+            nz.value_rate(t, &mut v, &mut rate);
+        }
+        (v, rate)
+    }
+
     /// The times in `(0, ∞)` at which a signal jumps.
     pub fn jump_times(&self) -> Vec<f64> {
         self.disturbance

@@ -168,10 +168,7 @@ fn run_loop(
             let (sigma_m, u_ad) = ctl.sigma_m_u_ad();
             scorer.sample(r - y, u_applied, ctl.k());
             // The noise on the measured output at this sample, reported beside J.
-            let (mut noise, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
-            if let Some(nz) = &model.signals.noise {
-                nz.value_rate(t, &mut noise, &mut rate);
-            }
+            let (noise, _) = model.signals.noise_at(t);
             scorer.sample_noise(model.plant.output(&noise[..n]));
             if let Some(tr) = traj.as_mut() {
                 ctl.x_hat(&mut x_hat[..n]);

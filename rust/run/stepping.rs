@@ -15,7 +15,7 @@ use crate::integrate::Rk4;
 use crate::model::schedule::{GainSchedule, Scheduler};
 use crate::model::timing::Timing;
 use crate::model::{IntegratorSpec, Model, MultirateSettings};
-use crate::num::{dot, MAX_N};
+use crate::num::dot;
 
 /// A run stops as diverged when `‖x‖∞` exceeds this.
 pub const STATE_LIMIT: f64 = 1e6;
@@ -218,7 +218,7 @@ pub(crate) fn run(
             // (slow) half of the right-hand side. Both read the measured state: with
             // sensor noise, e − c n and ė − c ṅ.
             let (r, dr) = model.reference.eval(t);
-            let (noise, noise_rate) = noise_at(model, t);
+            let (noise, noise_rate) = model.signals.noise_at(t);
             let e = r - model.plant.output(&s[..n]) - model.plant.output(&noise[..n]);
             let coupling = match &stepper {
                 Stepper::Rk4Delayed(_, line) => line.coupling(&cl, t, &s),
@@ -383,7 +383,7 @@ fn sample(
     let u = cl.control(t, s);
     // J reads the true output; the noise on the measured output is reported apart.
     scorer.sample(r - y, u, cl.k);
-    let (noise, _) = noise_at(model, t);
+    let (noise, _) = model.signals.noise_at(t);
     scorer.sample_noise(model.plant.output(&noise[..n]));
     if let Some(tr) = traj {
         let l = &cl.layout;
@@ -401,15 +401,6 @@ fn sample(
         tr.sigma_hat.push(s[l.est + 2]);
         tr.noise.extend_from_slice(&noise[..n]);
     }
-}
-
-/// The sensor noise `n(t)` and its rate (zeros without noise).
-fn noise_at(model: &Model, t: f64) -> ([f64; MAX_N], [f64; MAX_N]) {
-    let (mut v, mut rate) = ([0.0; MAX_N], [0.0; MAX_N]);
-    if let Some(nz) = &model.signals.noise {
-        nz.value_rate(t, &mut v, &mut rate);
-    }
-    (v, rate)
 }
 
 /// Tick ranges integrated carefully by the multirate scheme: the start-up transient and
