@@ -11,45 +11,19 @@ installed (``.ci/run`` installs both).
 
 from __future__ import annotations
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 from _interop_systems import random_gain, sample_points
+from _octave import needs_octave, run_octave, toolkit_dir
 
 from fuzzy_l1 import FuzzyGain
 from fuzzy_l1._interop import dumps_fis
 
-OCTAVE = shutil.which("octave")
-TOOLKIT = Path("/usr/share/octave/packages")
-
-
-def _toolkit_dir() -> Path | None:
-    hits = sorted(TOOLKIT.glob("fuzzy-logic-toolkit-*")) if TOOLKIT.exists() else []
-    return hits[-1] if hits else None
-
-
-pytestmark = pytest.mark.skipif(
-    OCTAVE is None or _toolkit_dir() is None,
-    reason="GNU Octave with fuzzy-logic-toolkit is not installed "
-    "(apt-get install octave octave-fuzzy-logic-toolkit)",
-)
+pytestmark = needs_octave
 
 NS = (101, 1001, 10001)
-
-
-def _octave(script: str, cwd: Path) -> str:
-    run = subprocess.run(
-        [OCTAVE, "--no-gui", "--quiet", "--no-window-system", "--eval", script],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert run.returncode == 0, run.stderr[-2000:]
-    return run.stdout
 
 
 def _evalfis(fis: Path, pts: np.ndarray, ns=NS, output: int = 1) -> np.ndarray:
@@ -62,7 +36,7 @@ def _evalfis(fis: Path, pts: np.ndarray, ns=NS, output: int = 1) -> np.ndarray:
         f"for N = [{' '.join(map(str, ns))}], y = evalfis(x, fis, N); "
         f"printf('%.17g ', y(:, {output})); printf('\\n'); end"
     )
-    out = _octave(script, fis.parent)
+    out = run_octave(script, fis.parent)
     return np.array([[float(v) for v in line.split()] for line in out.strip().splitlines()])
 
 
@@ -145,8 +119,8 @@ def test_random_exports_in_octave(tmp_path, seed):
 
 
 def test_files_written_by_octave_import(tmp_path):
-    src = _toolkit_dir() / "mamdani_tip_calculator.fis"
-    _octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'tip');", tmp_path)
+    src = toolkit_dir() / "mamdani_tip_calculator.fis"
+    run_octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'tip');", tmp_path)
     written = tmp_path / "tip.fis"
     rng = np.random.default_rng(5)
     pts = rng.uniform(1, 10, (10, 2))
@@ -166,8 +140,8 @@ def test_files_written_by_octave_import(tmp_path):
 
 
 def test_sugeno_files_from_octave_are_refused(tmp_path):
-    src = _toolkit_dir() / "heart_disease_risk.fis"
-    _octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'h');", tmp_path)
+    src = toolkit_dir() / "heart_disease_risk.fis"
+    run_octave(f"pkg load fuzzy-logic-toolkit; writefis(readfis('{src}'), 'h');", tmp_path)
     with pytest.raises(ValueError, match=r"h\.fis:\d+: System\.Type: 'sugeno'"):
         FuzzyGain.from_fis(tmp_path / "h.fis")
 
@@ -190,7 +164,7 @@ fis = addmf(fis, 'output', 1, 'm', 'trapmf', [2 4 6 8]);
 fis = addmf(fis, 'output', 1, 'l', 'psigmf', [3 6 -3 9.5]);
 fis = addrule(fis, [1 1 1 1 1; 2 -2 3 0.5 2; 0 2 2 0.8 1; -1 0 3 1 1]);
 writefis(fis, 'built');"""
-    _octave(script.replace("\n", " "), tmp_path)
+    run_octave(script.replace("\n", " "), tmp_path)
     written = tmp_path / "built.fis"
     g = FuzzyGain.from_fis(written)
     assert [r.connective for r in g.rules] == ["and", "or", "and", "and"]

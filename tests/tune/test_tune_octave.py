@@ -7,24 +7,15 @@ fuzzy-logic-toolkit is not installed."""
 from __future__ import annotations
 
 import dataclasses
-import shutil
-import subprocess
-from pathlib import Path
 
 import numpy as np
-import pytest
+from _octave import needs_octave, run_octave
 
 import fuzzy_l1 as fl
 from fuzzy_l1 import FuzzyGain
 from fuzzy_l1.cli import main
 
-OCTAVE = shutil.which("octave")
-TOOLKIT = Path("/usr/share/octave/packages")
-
-pytestmark = pytest.mark.skipif(
-    OCTAVE is None or not list(TOOLKIT.glob("fuzzy-logic-toolkit-*")),
-    reason="GNU Octave with fuzzy-logic-toolkit is not installed",
-)
+pytestmark = needs_octave
 
 #: A two-input schedule on the normalised (e_n, ė_n), output the gain k in [0, 12], built
 #: and written by Octave (triangles in, trapezoids and triangles out, nine rules).
@@ -48,20 +39,8 @@ writefis(fis, 'sched');
 """
 
 
-def _octave(script: str, cwd: Path) -> str:
-    run = subprocess.run(
-        [OCTAVE, "--no-gui", "--quiet", "--no-window-system", "--eval", script],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert run.returncode == 0, run.stderr[-2000:]
-    return run.stdout
-
-
 def test_octave_written_fis_tuned_by_the_cli_improves_and_loads_in_octave(tmp_path, capsys):
-    _octave(BUILD, tmp_path)
+    run_octave(BUILD, tmp_path)
     src = tmp_path / "sched.fis"
     sc = fl.paper_scenario(1)
     scenario_file = tmp_path / "case1.toml"
@@ -103,7 +82,7 @@ def test_octave_written_fis_tuned_by_the_cli_improves_and_loads_in_octave(tmp_pa
     ours = tuned.evaluate_many(pts)
     keep = np.isfinite(ours)
     np.savetxt(tmp_path / "pts.txt", pts[keep], fmt="%.17g")
-    got = _octave(
+    got = run_octave(
         "pkg load fuzzy-logic-toolkit; fis = readfis('tuned.fis'); x = load('pts.txt');"
         " y = evalfis(x, fis, 10001); printf('%.17g ', y);",
         tmp_path,
